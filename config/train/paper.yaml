@@ -1,0 +1,32 @@
+# The paper's Table "Hyperparameter settings", exactly. Meant for a GPU learner (--device cuda);
+# on 2 CPU cores one update takes minutes (shared/notes/rsl-rl.md).
+notes:
+  batch: "140 envs x 300 steps = 42,000 transitions per update (the paper's batch size)"
+  iterations: "100,000 training episodes / 140 envs = 714 updates"
+env:
+  num_envs: 140
+  threads: 2
+  episode_steps: 300
+  action_space: phase
+  coverage_reward: true
+network:
+  hidden_dims: [1024, 512, 256]
+  activation: elu
+  init_std: 1.0
+ppo:
+  num_learning_epochs: 20
+  num_mini_batches: 4
+  clip_param: 0.2
+  gamma: 0.99
+  lam: 0.95
+  value_loss_coef: 1.0
+  entropy_coef: 0.01
+  learning_rate: 1.0e-3
+  max_grad_norm: 1.0
+  schedule: fixed
+  desired_kl: 0.01
+runner:
+  num_steps_per_env: 300
+  max_iterations: 714
+  save_interval: 20
+augmentation: true

@@ -1,0 +1,1 @@
+"""Policy and trajectory-generator nodes: gait command to phase velocities to joint targets."""

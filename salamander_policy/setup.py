@@ -1,0 +1,30 @@
+"""Build salamander_policy (ament_python); colcon puts the entry points in lib/<pkg>/."""
+
+from glob import glob
+
+from setuptools import setup
+
+PACKAGE = "salamander_policy"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=[PACKAGE],
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/launch", glob("launch/*.py") + glob("launch/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="Salamander maintainers",
+    maintainer_email="maintainers@salamander-robot.org",
+    description="Policy and trajectory-generator nodes of the salamander graph.",
+    license="MIT",
+    entry_points={
+        "console_scripts": [
+            "policy_node = salamander_policy.policy_node:main",
+            "tg_node = salamander_policy.tg_node:main",
+        ],
+    },
+)

@@ -1,0 +1,54 @@
+"""The paper's end-to-end baseline: the policy outputs the 15 joint angles directly.
+
+Actions map into the trajectory generator's bounds (a fair comparison, as in the paper); the
+observation keeps the command and the pose change and replaces phases and coverage, which do not
+apply, with the previous joint action, so that the policy knows where its servos are headed.
+"""
+
+import numpy as np
+
+from salamander.constants import CTRL_DT, NUM_JOINTS, STACK_LENGTH, TG_AMPLITUDE
+from salamander.stacks import PoseStack
+from salamander.tg import rest_posture
+
+
+class JointController:
+    """Batched state of the end-to-end baseline (same interface as PhaseController)."""
+
+    obs_dim = 6 + NUM_JOINTS
+    action_dim = NUM_JOINTS
+
+    def __init__(self, num: int, dt: float = CTRL_DT, stack_length: int = STACK_LENGTH):
+        self.num = num
+        self.dt = dt
+        self.command = np.zeros((num, 3))
+        self.action = np.zeros((num, NUM_JOINTS))
+        self.prev_action = np.zeros((num, NUM_JOINTS))
+        self.poses = PoseStack(num, stack_length)
+
+    def reset(self, ids, phase, pose, command) -> None:
+        self.command[ids] = command
+        self.action[ids] = 0.0
+        self.prev_action[ids] = 0.0
+        self.poses.reset(ids, pose)
+
+    def coverage(self) -> np.ndarray:
+        return np.zeros((self.num, 4))
+
+    def observe(self) -> np.ndarray:
+        return np.concatenate([self.command, self.poses.change(), self.action], axis=1)
+
+    def act(self, action: np.ndarray) -> np.ndarray:
+        self.prev_action = self.action
+        self.action = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+        return rest_posture() + TG_AMPLITUDE * self.action
+
+    def record(self, pose: np.ndarray) -> None:
+        self.poses.push(pose)
+
+    def rest_targets(self) -> np.ndarray:
+        return np.broadcast_to(rest_posture(), (self.num, NUM_JOINTS)).copy()
+
+    def smoothness(self) -> np.ndarray:
+        """||a_t - a_{t-1}||^2, the action-smoothing term the paper adds to this baseline."""
+        return np.sum((self.action - self.prev_action) ** 2, axis=1)

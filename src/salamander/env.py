@@ -1,0 +1,136 @@
+"""Batched training environment implementing rsl-rl-lib's VecEnv.
+
+Physics (BatchSim), controller state (PhaseController, or JointController for the end-to-end
+baseline) and task (sampler, reward) are separate pieces; this class is the loop that joins them
+and converts to torch. Episodes last 300 control steps and end only by time-out.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from rsl_rl.env import VecEnv
+from tensordict import TensorDict
+
+from salamander import symmetry
+from salamander.constants import CTRL_DT, EPISODE_STEPS
+from salamander.controller import PhaseController
+from salamander.e2e import JointController
+from salamander.pose import body_pose_from_girdles
+from salamander.reward import TERMS, RewardConfig, reward_terms, total_reward
+from salamander.robot import Robot, RobotConfig
+from salamander.sampler import EpisodeSampler
+from salamander.sim import BatchSim
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Environment settings; `train` presets under config/train/ fill these."""
+
+    num_envs: int = 64
+    threads: int = 2
+    episode_steps: int = EPISODE_STEPS
+    action_space: str = "phase"  # "phase" (ours) or "joint" (end-to-end baseline)
+    coverage_reward: bool = True  # False: w_6 = 0 (ablation "w/o Cov.")
+    smoothness_weight: float = 0.05  # end-to-end baseline only
+    reset_height: float = 0.11
+    settle_time: float = 0.3
+    reward: RewardConfig = field(default_factory=RewardConfig)
+
+    def validate(self):
+        if self.num_envs < 1:
+            yield "num_envs", f"must be >= 1, got {self.num_envs}"
+        if self.threads < 1:
+            yield "threads", f"must be >= 1, got {self.threads}"
+        if self.episode_steps < 1:
+            yield "episode_steps", f"must be >= 1, got {self.episode_steps}"
+        if self.action_space not in ("phase", "joint"):
+            yield "action_space", f"must be 'phase' or 'joint', got {self.action_space!r}"
+        if self.settle_time < 0 or self.reset_height <= 0:
+            yield "settle_time", "settle_time must be >= 0 and reset_height > 0"
+
+
+class SalamanderEnv(VecEnv):
+    """N salamander robots following gait commands."""
+
+    def __init__(self, cfg: EnvConfig, robot_cfg: RobotConfig | None = None, seed: int = 0,
+                 gaits: list[int] | None = None, device: str = "cpu"):
+        self.cfg = cfg
+        self.device = device
+        self.num_envs = cfg.num_envs
+        self.max_episode_length = cfg.episode_steps
+        self.robot = Robot(robot_cfg)
+        self.sim = BatchSim(self.robot, cfg.num_envs, self.robot.n_substeps(CTRL_DT), cfg.threads)
+        self.settle_steps = round(cfg.settle_time / self.robot.model.opt.timestep)
+        controller = PhaseController if cfg.action_space == "phase" else JointController
+        self.controller = controller(cfg.num_envs)
+        self.num_actions = self.controller.action_dim
+        self.rng = np.random.default_rng(seed)
+        self.sampler = EpisodeSampler(cfg.num_envs, self.rng, gaits)
+        self.gait = np.zeros(cfg.num_envs, dtype=np.int64)
+        weights = list(cfg.reward.weights)
+        if not cfg.coverage_reward or cfg.action_space == "joint":
+            weights[TERMS.index("coverage")] = 0.0
+        self.weights = weights
+        self.episode_length_buf = torch.zeros(cfg.num_envs, dtype=torch.long)
+        self._episode_sums = {k: np.zeros(cfg.num_envs) for k in (*TERMS, "total", "no_coverage")}
+        obs_matrix = (symmetry.observation_matrix if cfg.action_space == "phase"
+                      else symmetry.e2e_observation_matrix)
+        act_matrix = (symmetry.action_matrix if cfg.action_space == "phase"
+                      else symmetry.joint_matrix)
+        self.symmetry_obs = torch.tensor(np.stack([obs_matrix(g) for g in symmetry.GROUP]),
+                                         dtype=torch.float32)
+        self.symmetry_actions = torch.tensor(np.stack([act_matrix(g) for g in symmetry.GROUP]),
+                                             dtype=torch.float32)
+        self.reset_envs(np.arange(cfg.num_envs))
+
+    def reset_envs(self, ids: np.ndarray) -> None:
+        """New episodes for robots `ids`: sampled phases and command, settled rest posture."""
+        phase, gait, command = self.sampler.sample(ids)
+        self.gait[ids] = gait
+        self.controller.reset(ids, phase, np.zeros((len(ids), 3)), command)
+        start = self.controller.rest_targets()[ids]
+        self.sim.reset(ids, start, self.cfg.reset_height, self.settle_steps)
+        pose = body_pose_from_girdles(self.sim.front[ids], self.sim.hind[ids])
+        self.controller.reset(ids, phase, pose, command)
+
+    def _obs(self) -> TensorDict:
+        obs = torch.as_tensor(self.controller.observe(), dtype=torch.float32)
+        return TensorDict({"policy": obs}, batch_size=[self.num_envs])
+
+    def get_observations(self) -> TensorDict:
+        return self._obs()
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        targets = self.controller.act(actions.detach().cpu().numpy())
+        self.sim.step(targets)
+        self.controller.record(body_pose_from_girdles(self.sim.front, self.sim.hind))
+        terms = reward_terms(self.controller.command, self.controller.poses.change(),
+                             self.controller.coverage(), self.cfg.reward)
+        reward = total_reward(terms, self.weights)
+        if self.cfg.action_space == "joint":
+            terms["smoothness"] = -self.controller.smoothness()
+            reward = reward + self.cfg.smoothness_weight * terms["smoothness"]
+        full = total_reward(terms, self.cfg.reward.weights)
+        no_cov = full - self.cfg.reward.weights[TERMS.index("coverage")] * terms["coverage"]
+        for k in TERMS:
+            self._episode_sums[k] += terms[k]
+        self._episode_sums["total"] += reward
+        self._episode_sums["no_coverage"] += no_cov
+
+        self.episode_length_buf += 1
+        done = (self.episode_length_buf >= self.max_episode_length).numpy()
+        extras = {"time_outs": torch.as_tensor(done), "log": {}}
+        ids = np.flatnonzero(done)
+        if len(ids):
+            log = extras["log"]
+            for k, v in self._episode_sums.items():
+                log[f"Episode/{k}"] = float(v[ids].mean())
+                v[ids] = 0.0
+            self.reset_envs(ids)
+            self.episode_length_buf[torch.as_tensor(ids)] = 0
+        return (self._obs(), torch.as_tensor(reward, dtype=torch.float32),
+                torch.as_tensor(done, dtype=torch.long), extras)
+
+    def close(self) -> None:
+        self.sim.close()

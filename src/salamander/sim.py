@@ -1,0 +1,92 @@
+"""N independent robots stepped in parallel threads (one MjData each; mj_step releases the GIL).
+
+This is the physics half of the training env and of the sim node: set joint targets, advance
+one control period of `n_substeps` physics steps, read the girdle positions the mocap would see.
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+
+import mujoco
+import numpy as np
+
+from salamander.robot import Robot
+
+
+class BatchSim:
+    """Batched MuJoCo physics for `num` robots on `threads` worker threads."""
+
+    def __init__(self, robot: Robot, num: int, n_substeps: int, threads: int = 1):
+        self.robot = robot
+        self.model = robot.model
+        self.num = num
+        self.n_substeps = n_substeps
+        self.data = [mujoco.MjData(self.model) for _ in range(num)]
+        self.threads = max(1, min(threads, num))
+        bounds = np.linspace(0, num, self.threads + 1).astype(int)
+        self._chunks = [range(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+        self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
+        self.front = np.zeros((num, 3))
+        self.hind = np.zeros((num, 3))
+        self._ctrl = np.zeros((num, self.model.nu))
+
+    def _run(self, fn, chunks) -> None:
+        if self._pool is None:
+            for c in chunks:
+                fn(c)
+        else:
+            list(self._pool.map(fn, chunks))
+
+    def _step_chunk(self, ids) -> None:
+        m, n, fg, hg = self.model, self.n_substeps, self.robot.front_girdle, self.robot.hind_girdle
+        for i in ids:
+            d = self.data[i]
+            d.ctrl[:] = self._ctrl[i]
+            mujoco.mj_step(m, d, nstep=n)
+            mujoco.mj_kinematics(m, d)
+            self.front[i] = d.xpos[fg]
+            self.hind[i] = d.xpos[hg]
+
+    def step(self, ctrl: np.ndarray) -> None:
+        """Hold joint targets `ctrl` (num, 15) for one control period on every robot."""
+        self._ctrl[:] = ctrl
+        self._run(self._step_chunk, self._chunks)
+
+    def step_raw(self) -> None:
+        """The same physics work with nothing else: the raw ceiling that `bench` compares to."""
+        m, n = self.model, self.n_substeps
+
+        def chunk(ids):
+            for i in ids:
+                mujoco.mj_step(m, self.data[i], nstep=n)
+
+        self._run(chunk, self._chunks)
+
+    def reset(self, ids: np.ndarray, joint_pos: np.ndarray, height: float, settle_steps: int,
+              yaw: np.ndarray | None = None) -> None:
+        """Place robots `ids` at the origin with joint angles `joint_pos` and let them settle."""
+        ids = np.asarray(ids)
+        robot, m = self.robot, self.model
+        yaw = np.zeros(len(ids)) if yaw is None else yaw
+        job = {int(i): k for k, i in enumerate(ids)}
+
+        def chunk(rng):
+            for i in rng:
+                if i not in job:
+                    continue
+                k = job[i]
+                d = self.data[i]
+                mujoco.mj_resetData(m, d)
+                d.qpos[0:3] = (0.0, 0.0, height)
+                d.qpos[3:7] = (np.cos(yaw[k] / 2), 0.0, 0.0, np.sin(yaw[k] / 2))
+                d.qpos[robot.qpos_adr] = joint_pos[k]
+                d.ctrl[:] = joint_pos[k]
+                mujoco.mj_step(m, d, nstep=settle_steps)
+                mujoco.mj_kinematics(m, d)
+                self.front[i] = d.xpos[robot.front_girdle]
+                self.hind[i] = d.xpos[robot.hind_girdle]
+
+        self._run(chunk, self._chunks)
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown()

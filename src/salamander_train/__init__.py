@@ -1,0 +1,1 @@
+"""Offline tool of the salamander project: `python -m salamander_train <command>`."""

@@ -1,0 +1,86 @@
+"""Command line of the offline tool: train, eval, plot, export, bench, model."""
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _train(args: argparse.Namespace) -> None:
+    import dataclasses
+
+    from salamander_train.presets import load_preset
+    from salamander_train.train import train
+
+    cfg = load_preset(args.preset)
+    env = cfg.env
+    if args.no_coverage:
+        env = dataclasses.replace(env, coverage_reward=False)
+    if args.e2e:
+        env = dataclasses.replace(env, action_space="joint")
+    if args.num_envs:
+        env = dataclasses.replace(env, num_envs=args.num_envs)
+    cfg = dataclasses.replace(cfg, env=env, augmentation=cfg.augmentation and not args.no_augmentation)
+    if args.steps_per_env:
+        cfg = dataclasses.replace(cfg, runner=dataclasses.replace(
+            cfg.runner, num_steps_per_env=args.steps_per_env))
+    variant = "e2e" if args.e2e else "ours"
+    variant += "_nocov" if args.no_coverage else ""
+    variant += "_noaug" if args.no_augmentation else ""
+    run_dir = Path(args.run_dir or f"runs/{args.preset}_{variant}_seed{args.seed}")
+    final = train(cfg, run_dir, args.seed, args.resume, args.device, args.iterations)
+    print(final)
+
+
+def _model(args: argparse.Namespace) -> None:
+    from salamander.robot import load_robot_config
+
+    scene = load_robot_config().scene_path()
+    print(scene)
+    if args.view:
+        import mujoco
+        import mujoco.viewer
+
+        mujoco.viewer.launch(mujoco.MjModel.from_xml_path(str(scene)))
+
+
+SUBCOMMAND_MODULES = ("bench",)
+"""Modules that each register one sub-command through add_parser(subparsers)."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m salamander_train", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+
+    t = sub.add_parser("train", help="train a policy with PPO (rsl-rl-lib)")
+    t.add_argument("--preset", default="cpu", help="paper, cpu, or a preset YAML path")
+    t.add_argument("--no-coverage", action="store_true", help="ablation: w_6 = 0")
+    t.add_argument("--no-augmentation", action="store_true", help="ablation: no symmetry augmentation")
+    t.add_argument("--e2e", action="store_true", help="end-to-end joint-angle baseline")
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--run-dir", default=None, help="default runs/<preset>_<variant>_seed<N>")
+    t.add_argument("--resume", action="store_true", help="continue from the run's last checkpoint")
+    t.add_argument("--device", default="cpu", help="learner device, e.g. cuda:0")
+    t.add_argument("--iterations", type=int, default=None, help="override max_iterations")
+    t.add_argument("--num-envs", type=int, default=None, help="override env.num_envs")
+    t.add_argument("--steps-per-env", type=int, default=None, help="override num_steps_per_env")
+    t.set_defaults(func=_train)
+
+    m = sub.add_parser("model", help="print the scene file path (or --view it)")
+    m.add_argument("--view", action="store_true")
+    m.set_defaults(func=_model)
+
+    import importlib
+
+    for name in SUBCOMMAND_MODULES:
+        importlib.import_module(f"salamander_train.{name}").add_parser(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    args.func(args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

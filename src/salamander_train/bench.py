@@ -1,0 +1,56 @@
+"""`bench`: control steps per second of the batched env against the raw MuJoCo ceiling.
+
+The ceiling runs the same model, number of robots, substeps and threads with no observation,
+reward, TG or torch work, so the ratio is the cost of everything the env adds to physics.
+"""
+
+import argparse
+import json
+import resource
+import time
+
+import numpy as np
+import torch
+
+from salamander.env import EnvConfig, SalamanderEnv
+
+
+def measure(num_envs: int, threads: int, steps: int) -> dict:
+    env = SalamanderEnv(EnvConfig(num_envs=num_envs, threads=threads))
+    rng = np.random.default_rng(0)
+    actions = torch.as_tensor(rng.normal(size=(steps, num_envs, env.num_actions)), dtype=torch.float32)
+    for a in actions[:5]:
+        env.step(a)
+    t0 = time.perf_counter()
+    for a in actions:
+        env.step(a)
+    env_time = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        env.sim.step_raw()
+    raw_time = time.perf_counter() - t0
+    env.close()
+    env_sps, raw_sps = steps * num_envs / env_time, steps * num_envs / raw_time
+    return {"num_envs": num_envs, "threads": threads, "control_steps": steps * num_envs,
+            "substeps_per_control_step": env.sim.n_substeps,
+            "env_steps_per_s": round(env_sps, 1), "raw_steps_per_s": round(raw_sps, 1),
+            "ratio": round(env_sps / raw_sps, 3),
+            "max_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)}
+
+
+def run(args: argparse.Namespace) -> None:
+    result = measure(args.num_envs, args.threads, args.steps)
+    for k, v in result.items():
+        print(f"{k:>28}: {v}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(result, f, indent=2)
+
+
+def add_parser(sub) -> None:
+    b = sub.add_parser("bench", help="env throughput vs the raw MuJoCo ceiling")
+    b.add_argument("--num-envs", type=int, default=64)
+    b.add_argument("--threads", type=int, default=2)
+    b.add_argument("--steps", type=int, default=100, help="control steps per robot")
+    b.add_argument("--json", default=None, help="also write the figures to this file")
+    b.set_defaults(func=run)
