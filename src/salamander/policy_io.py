@@ -15,7 +15,7 @@ import numpy as np
 import torch
 from rsl_rl.modules import MLP
 
-from salamander import constants as C
+import salamander.constants as C  # noqa: N812 - short alias for many constants
 
 FORMAT = "salamander-policy"
 VERSION = 1
