@@ -2,7 +2,7 @@
 # on 2 CPU cores one update takes minutes (shared/notes/rsl-rl.md).
 notes:
   batch: "140 envs x 300 steps = 42,000 transitions per update (the paper's batch size)"
-  iterations: "100,000 training episodes / 140 envs = 714 updates"
+  iterations: "100,000 training episodes / 140 envs, rounded up: 715 updates"
 env:
   num_envs: 140
   threads: 2
@@ -27,6 +27,6 @@ ppo:
   desired_kl: 0.01
 runner:
   num_steps_per_env: 300
-  max_iterations: 714
+  max_iterations: 715
   save_interval: 20
 augmentation: true

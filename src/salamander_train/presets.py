@@ -46,7 +46,7 @@ class PPOConfig:
 @dataclass(frozen=True)
 class RunnerConfig:
     num_steps_per_env: int = 300
-    max_iterations: int = 714
+    max_iterations: int = 715
     save_interval: int = 50
 
     def validate(self):

@@ -1,0 +1,94 @@
+"""Where the offline tools get a policy from: a training checkpoint or an exported policy dir.
+
+`eval` and `plot` accept either; a checkpoint is exported into a temporary directory with the
+core's `export_policy` and loaded back with `load_policy`, so evaluation runs exactly the network
+and metadata checks that deployment runs, not a second copy of the actor.
+"""
+
+import contextlib
+import sys
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import yaml
+
+from salamander.config import ConfigError
+from salamander.policy_io import (
+    METADATA_FILE,
+    WEIGHTS_FILE,
+    Policy,
+    PolicyFileError,
+    actor_mlp_state,
+    expected_metadata,
+    export_policy,
+    load_checkpoint,
+    load_policy,
+)
+
+ACTION_SPACES: tuple[str, ...] = ("phase", "joint")
+
+
+def _obs_dim(action_space: str) -> int:
+    return sum(width for _, width in expected_metadata(action_space)["observation_layout"])
+
+
+def checkpoint_action_space(ckpt: dict, source: str | Path) -> str:
+    """'phase' or 'joint' from the actor's input width (20 = phase, 21 = end-to-end joint)."""
+    try:
+        first = actor_mlp_state(ckpt)["0.weight"]
+    except (PolicyFileError, KeyError):
+        raise PolicyFileError(f"{source}: checkpoint actor has no MLP input layer") from None
+    width = int(first.shape[1]) if first.ndim == 2 else -1
+    for space in ACTION_SPACES:
+        if width == _obs_dim(space):
+            return space
+    raise PolicyFileError(f"{source}: actor input width {width} matches neither the phase "
+                          f"({_obs_dim('phase')}) nor the joint ({_obs_dim('joint')}) observation")
+
+
+def run_activation(ckpt_path: Path) -> str:
+    """The actor activation recorded in the run's config.yaml beside the checkpoint (default elu).
+
+    Checkpoints carry weights only; a run trained with another activation would otherwise export
+    a network that silently computes something else.
+    """
+    cfg_file = ckpt_path.parent / "config.yaml"
+    try:
+        data = yaml.safe_load(cfg_file.read_text())
+        return str(data["train"]["network"]["activation"])
+    except (OSError, yaml.YAMLError, KeyError, TypeError):
+        return "elu"
+
+
+def export_checkpoint(ckpt_path: str | Path, out_dir: str | Path) -> Path:
+    """Export a training checkpoint with its detected action space; nothing written on error."""
+    ckpt_path = Path(ckpt_path)
+    space = checkpoint_action_space(load_checkpoint(ckpt_path), ckpt_path)
+    return export_policy(ckpt_path, out_dir, space, activation=run_activation(ckpt_path))
+
+
+def is_policy_dir(path: Path) -> bool:
+    """An exported policy: a directory, or its policy.json / policy.pt named directly."""
+    return path.is_dir() or path.name in (METADATA_FILE, WEIGHTS_FILE)
+
+
+def load_any(path: str | Path) -> Policy:
+    """A deterministic policy from an exported policy dir (or its policy.json) or a model_*.pt."""
+    path = Path(path)
+    if is_policy_dir(path):
+        return load_policy(path.parent if path.name == WEIGHTS_FILE else path)
+    with tempfile.TemporaryDirectory(prefix="salamander_policy_") as tmp:
+        policy = load_policy(export_checkpoint(path, tmp))
+    policy.metadata["source_checkpoint"] = str(path)
+    return policy
+
+
+@contextlib.contextmanager
+def cli_errors() -> Iterator[None]:
+    """Turn file and configuration errors into one `error: ...` line on stderr and exit code 2."""
+    try:
+        yield
+    except (PolicyFileError, ConfigError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        raise SystemExit(2) from None

@@ -1,0 +1,60 @@
+import numpy as np
+import pytest
+import torch
+
+from salamander.constants import OBS_DIM
+from salamander.env import EnvConfig, SalamanderEnv
+from salamander.gaits import CATEGORIES, GAITS
+from salamander.sampler import EpisodeSampler
+
+
+@pytest.mark.parametrize("space, obs_dim, act_dim", [("phase", OBS_DIM, 5), ("joint", 21, 15)])
+def test_env_steps_shapes_and_finite(space, obs_dim, act_dim):
+    env = SalamanderEnv(EnvConfig(num_envs=3, threads=2, episode_steps=5, action_space=space))
+    assert env.num_actions == act_dim
+    obs = env.get_observations()
+    assert obs["policy"].shape == (3, obs_dim)
+    for _ in range(6):
+        obs, rew, done, extras = env.step(torch.randn(3, act_dim) * 3)
+        assert torch.isfinite(obs["policy"]).all() and torch.isfinite(rew).all()
+    env.close()
+
+
+def test_episodes_time_out_and_reset():
+    env = SalamanderEnv(EnvConfig(num_envs=2, threads=1, episode_steps=4))
+    env.episode_length_buf[:] = torch.tensor([0, 2])  # the runner may randomise start lengths
+    dones = []
+    for _ in range(4):
+        _, _, done, extras = env.step(torch.zeros(2, 5))
+        dones.append(done.tolist())
+        assert torch.equal(extras["time_outs"].long(), done)
+    assert dones == [[0, 0], [0, 1], [0, 0], [1, 0]]
+    # a fresh episode starts with an empty pose history: zero pose change, zero coverage
+    obs = env.get_observations()["policy"][0]
+    assert torch.allclose(obs[3:6], torch.zeros(3)) and torch.allclose(obs[16:], torch.zeros(4))
+
+
+def test_phase_observation_starts_from_sampled_phase():
+    env = SalamanderEnv(EnvConfig(num_envs=1, threads=1), seed=3)
+    obs = env.get_observations()["policy"][0].numpy()
+    phase = env.controller.phase[0]
+    np.testing.assert_allclose(obs[6:16:2], np.sin(phase), atol=1e-6)
+    np.testing.assert_allclose(obs[7:16:2], np.cos(phase), atol=1e-6)
+
+
+def test_sampler_traverses_every_category():
+    sampler = EpisodeSampler(1, np.random.default_rng(0))
+    categories = []
+    for _ in range(2 * len(CATEGORIES)):
+        _, gait, _ = sampler.sample(np.array([0]))
+        categories.append(GAITS[gait[0] - 1].category)
+    assert sorted(categories[:7]) == sorted(CATEGORIES)
+    assert sorted(categories[7:]) == sorted(CATEGORIES)
+
+
+def test_stop_command_holds_phases():
+    env = SalamanderEnv(EnvConfig(num_envs=1, threads=1))
+    env.controller.command[:] = 0.0
+    before = env.controller.phase.copy()
+    env.step(torch.ones(1, 5))
+    np.testing.assert_array_equal(env.controller.phase, before)
