@@ -1,0 +1,1 @@
+"""Dynamixel servo node: consumes joint_targets, publishes joint_states."""

@@ -1,0 +1,428 @@
+"""The 15 XW540-T260 servos on one RS-485 bus, through dynamixel_sdk (Protocol 2.0); ROS-free.
+
+The ROS node only sees radians, rad/s and amperes in the joint order of
+`salamander.constants.JOINT_NAMES`; IDs, direction signs, zero offsets, limits, register
+addresses and two's-complement decoding stay here, so they can be tested against the emulated bus
+in tests/emulators/ with the real SDK in between.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import dynamixel_sdk as sdk
+import numpy as np
+
+from salamander_hw import control_table as ct
+
+_CRC_ERROR = 3  # status-packet error number: the servo saw a corrupt instruction packet
+_ALERT_BIT = 0x80  # status-packet alert bit: read Hardware Error Status for the cause
+
+
+# --- pure conversions -----------------------------------------------------------------------
+
+
+def rad_to_ticks(angle: float, direction: int = 1, zero_offset_ticks: int = 0) -> int:
+    """Goal Position ticks for a joint angle: 2048 is the mid-position, 4096 ticks per turn.
+
+    `direction` (+1/-1) says whether the servo turns with or against the joint's positive sense;
+    `zero_offset_ticks` is where the joint's zero sits relative to the servo's mid-position.
+    """
+    return int(round(ct.CENTER_TICK + zero_offset_ticks + direction * angle / ct.RAD_PER_TICK))
+
+
+def ticks_to_rad(ticks: int, direction: int = 1, zero_offset_ticks: int = 0) -> float:
+    """Joint angle for a Present Position value (the inverse of `rad_to_ticks`)."""
+    return direction * (ticks - ct.CENTER_TICK - zero_offset_ticks) * ct.RAD_PER_TICK
+
+
+def to_signed(value: int, size: int) -> int:
+    """Two's-complement value of an unsigned register of `size` bytes (getData is unsigned)."""
+    bits = 8 * size
+    value &= (1 << bits) - 1
+    return value - (1 << bits) if value & (1 << (bits - 1)) else value
+
+
+def clamp(value: float, low: float, high: float) -> float:
+    """`value` limited to [low, high]; NaN becomes the limit nearest zero, never a goal."""
+    if math.isnan(value):
+        return min(max(0.0, low), high)
+    return min(max(value, low), high)
+
+
+def le_bytes(value: int, size: int) -> list[int]:
+    """Little-endian bytes of a (possibly negative) register value, as the SDK's params expect."""
+    return list((value & ((1 << (8 * size)) - 1)).to_bytes(size, "little"))
+
+
+# --- configuration and readings --------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class JointServo:
+    """One joint: its servo ID, sense, zero and position limits [rad]."""
+
+    name: str
+    servo_id: int
+    direction: int = 1
+    zero_offset_ticks: int = 0
+    position_min: float = -math.pi / 2
+    position_max: float = math.pi / 2
+
+    def __post_init__(self) -> None:
+        """Reject maps that would silently drive a joint the wrong way or past its limits."""
+        if self.direction not in (1, -1):
+            raise ValueError(f"{self.name}: direction must be +1 or -1, got {self.direction}")
+        if not 0 <= self.servo_id <= sdk.MAX_ID:
+            raise ValueError(f"{self.name}: servo ID {self.servo_id} out of 0..{sdk.MAX_ID}")
+        if not self.position_min < self.position_max:
+            raise ValueError(f"{self.name}: position_min must be below position_max")
+
+
+@dataclass(frozen=True)
+class BusConfig:
+    """Everything the bus needs; the node fills it from its parameters."""
+
+    port: str
+    baud_rate: int
+    joints: tuple[JointServo, ...]
+    position_p_gain: int = 800
+    position_i_gain: int = 0
+    position_d_gain: int = 0
+    profile_velocity: int = 0
+    profile_acceleration: int = 0
+    bus_watchdog_20ms: int = 0
+    max_comm_retries: int = 2
+    fast_sync_read: bool = False
+
+    def __post_init__(self) -> None:
+        """Catch duplicate IDs and out-of-range register values before touching the bus."""
+        ids = [j.servo_id for j in self.joints]
+        if len(set(ids)) != len(ids):
+            raise ValueError(f"duplicate servo IDs in {ids}")
+        if not 0 <= self.bus_watchdog_20ms <= 127:
+            raise ValueError("bus_watchdog_20ms must be in 0..127 (0 disables)")
+        if self.max_comm_retries < 0:
+            raise ValueError("max_comm_retries must be >= 0")
+
+
+@dataclass
+class JointReading:
+    """Present state of all joints in configuration order (joint frame: signs applied)."""
+
+    position: np.ndarray  # rad
+    velocity: np.ndarray  # rad/s
+    current: np.ndarray  # A
+    ticks: np.ndarray  # raw Present Position
+
+
+@dataclass
+class ServoHealth:
+    """Diagnostics of one servo, read round-robin because they change slowly."""
+
+    name: str
+    servo_id: int
+    hardware_error: int
+    voltage: float  # V
+    temperature: float  # deg C
+
+    @property
+    def error_text(self) -> str:
+        """The set Hardware Error Status bits, in words."""
+        return ct.describe_hardware_error(self.hardware_error)
+
+
+# --- errors ----------------------------------------------------------------------------------
+
+
+class DynamixelError(RuntimeError):
+    """Anything that went wrong on the servo bus."""
+
+
+class DynamixelCommError(DynamixelError):
+    """No valid status packet after the bounded retries: the servo or the wire is gone."""
+
+
+class DynamixelStatusError(DynamixelError):
+    """The servo answered but refused the instruction (range, access, ...)."""
+
+
+class ServoMismatchError(DynamixelError):
+    """Ping found missing servos or servos of another model; lists every one of them."""
+
+    def __init__(self, missing: Sequence[int], wrong_model: dict[int, int]) -> None:
+        """Build one message naming all missing IDs and all wrong model numbers."""
+        self.missing = list(missing)
+        self.wrong_model = dict(wrong_model)
+        parts = []
+        if self.missing:
+            parts.append("missing servo IDs " + ", ".join(str(i) for i in self.missing))
+        if self.wrong_model:
+            parts.append(
+                "wrong model numbers "
+                + ", ".join(f"ID {i}: {m}" for i, m in sorted(self.wrong_model.items()))
+                + f" (expected {ct.MODEL_NUMBER_XW540_T260}, XW540-T260)"
+            )
+        super().__init__("; ".join(parts))
+
+
+# --- the bus ---------------------------------------------------------------------------------
+
+
+@dataclass
+class _Counters:
+    retries: int = 0
+    failures: int = 0
+    alerts: set[int] = field(default_factory=set)
+
+
+class DynamixelBus:
+    """Open, check, configure, command and read the servos of one bus."""
+
+    def __init__(self, config: BusConfig) -> None:
+        """Create the SDK objects; nothing touches the port before `open`."""
+        self.config = config
+        self._port = sdk.PortHandler(config.port)
+        self._ph = sdk.PacketHandler(ct.PROTOCOL_VERSION)
+        self._ids = [j.servo_id for j in config.joints]
+        self._write = sdk.GroupSyncWrite(self._port, self._ph, *ct.GOAL_POSITION)
+        self._read = sdk.GroupSyncRead(self._port, self._ph, *ct.STATE_BLOCK)
+        for servo_id in self._ids:
+            self._read.addParam(servo_id)
+            self._write.addParam(servo_id, le_bytes(ct.CENTER_TICK, ct.GOAL_POSITION[1]))
+        self._health_index = 0
+        self.counters = _Counters()
+
+    # port ------------------------------------------------------------------------------------
+
+    def open(self) -> None:
+        """Open the serial port at the configured baud rate (the SDK's default is 1 Mbps)."""
+        if not self._port.openPort():
+            raise DynamixelError(f"cannot open {self.config.port}")
+        if not self._port.setBaudRate(self.config.baud_rate):
+            self._port.closePort()
+            raise DynamixelError(f"baud rate {self.config.baud_rate} not supported by the SDK")
+
+    def close(self) -> None:
+        """Close the port (torque is the caller's business: see `torque_off_failsafe`)."""
+        if self._port.is_open:
+            self._port.closePort()
+
+    def __enter__(self) -> DynamixelBus:
+        """Open on entry so `with DynamixelBus(cfg) as bus:` never leaks the port."""
+        self.open()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        """Close on exit, also after an exception."""
+        self.close()
+
+    # single transactions with bounded retries --------------------------------------------------
+
+    def _transact(self, what: str, servo_id: int, call: Callable[[], tuple]) -> int:
+        """Run one SDK request, retrying communication failures; returns the value read (or 0).
+
+        Status errors other than "your CRC was bad" are deterministic refusals and are not
+        retried; the alert bit only flags a hardware error and is recorded, not raised.
+        """
+        result = sdk.COMM_TX_FAIL
+        for attempt in range(self.config.max_comm_retries + 1):
+            if attempt:
+                self.counters.retries += 1
+            reply = call()
+            value, result, error = reply if len(reply) == 3 else (0, *reply)
+            if result != sdk.COMM_SUCCESS:
+                continue
+            if error & _ALERT_BIT:
+                self.counters.alerts.add(servo_id)
+            number = error & ~_ALERT_BIT
+            if number == _CRC_ERROR:
+                result = sdk.COMM_RX_CORRUPT
+                continue
+            if number:
+                raise DynamixelStatusError(f"{what} on ID {servo_id}: {self._ph.getRxPacketError(error)}")
+            return value
+        self.counters.failures += 1
+        raise DynamixelCommError(
+            f"{what} on ID {servo_id} failed after {self.config.max_comm_retries + 1} tries: "
+            f"{self._ph.getTxRxResult(result)}"
+        )
+
+    def write_register(self, servo_id: int, register: tuple[int, int], value: int) -> None:
+        """Write one register (1, 2 or 4 bytes) and wait for the servo's acknowledgement."""
+        address, size = register
+        writer = {
+            1: self._ph.write1ByteTxRx,
+            2: self._ph.write2ByteTxRx,
+            4: self._ph.write4ByteTxRx,
+        }[size]
+        raw = value & ((1 << (8 * size)) - 1)
+        self._transact(
+            f"write {value} to address {address}",
+            servo_id,
+            lambda: writer(self._port, servo_id, address, raw),
+        )
+
+    def read_register(self, servo_id: int, register: tuple[int, int], signed: bool = False) -> int:
+        """Read one register (1, 2 or 4 bytes)."""
+        address, size = register
+        reader = {
+            1: self._ph.read1ByteTxRx,
+            2: self._ph.read2ByteTxRx,
+            4: self._ph.read4ByteTxRx,
+        }[size]
+        value = self._transact(
+            f"read address {address}", servo_id, lambda: reader(self._port, servo_id, address)
+        )
+        return to_signed(value, size) if signed else value
+
+    # start-up ----------------------------------------------------------------------------------
+
+    def ping_all(self) -> dict[int, int]:
+        """Ping every configured ID; raise one error naming every missing or foreign servo."""
+        models: dict[int, int] = {}
+        missing: list[int] = []
+        for servo_id in self._ids:
+            try:
+                models[servo_id] = self._transact(
+                    "ping", servo_id, lambda i=servo_id: self._ph.ping(self._port, i)
+                )
+            except DynamixelCommError:
+                missing.append(servo_id)
+        wrong = {i: m for i, m in models.items() if m != ct.MODEL_NUMBER_XW540_T260}
+        if missing or wrong:
+            raise ServoMismatchError(missing, wrong)
+        return models
+
+    def configure(self) -> None:
+        """Torque off, then position mode, no return delay, gains and profile on every servo.
+
+        The Bus Watchdog is cleared (0) here, which also releases a servo whose watchdog
+        expired; `arm_watchdog` enables it once the control loop is about to run.
+        """
+        cfg = self.config
+        for servo_id in self._ids:
+            self.write_register(servo_id, ct.TORQUE_ENABLE, 0)
+            self.write_register(servo_id, ct.BUS_WATCHDOG, 0)
+            self.write_register(servo_id, ct.OPERATING_MODE, ct.OPERATING_MODE_POSITION)
+            self.write_register(servo_id, ct.RETURN_DELAY_TIME, 0)
+            self.write_register(servo_id, ct.POSITION_P_GAIN, cfg.position_p_gain)
+            self.write_register(servo_id, ct.POSITION_I_GAIN, cfg.position_i_gain)
+            self.write_register(servo_id, ct.POSITION_D_GAIN, cfg.position_d_gain)
+            self.write_register(servo_id, ct.PROFILE_ACCELERATION, cfg.profile_acceleration)
+            self.write_register(servo_id, ct.PROFILE_VELOCITY, cfg.profile_velocity)
+
+    def arm_watchdog(self) -> None:
+        """Enable each servo's Bus Watchdog (second line of defence if this computer dies)."""
+        for servo_id in self._ids:
+            self.write_register(servo_id, ct.BUS_WATCHDOG, 0)
+            if self.config.bus_watchdog_20ms:
+                self.write_register(servo_id, ct.BUS_WATCHDOG, self.config.bus_watchdog_20ms)
+
+    def set_torque(self, enabled: bool) -> None:
+        """Torque on or off on every servo, acknowledged one by one."""
+        for servo_id in self._ids:
+            self.write_register(servo_id, ct.TORQUE_ENABLE, int(enabled))
+
+    # cyclic I/O ----------------------------------------------------------------------------------
+
+    def goal_ticks(self, positions: Sequence[float]) -> np.ndarray:
+        """Ticks for joint goals in configuration order, clamped to each joint's limits first."""
+        if len(positions) != len(self.config.joints):
+            raise ValueError(f"expected {len(self.config.joints)} goals, got {len(positions)}")
+        return np.array(
+            [
+                rad_to_ticks(
+                    clamp(float(q), j.position_min, j.position_max),
+                    j.direction,
+                    j.zero_offset_ticks,
+                )
+                for q, j in zip(positions, self.config.joints, strict=True)
+            ],
+            dtype=np.int64,
+        )
+
+    def write_goal_positions(self, positions: Sequence[float]) -> np.ndarray:
+        """One sync write of all Goal Positions; returns the ticks that were sent."""
+        ticks = self.goal_ticks(positions)
+        size = ct.GOAL_POSITION[1]
+        for servo_id, tick in zip(self._ids, ticks, strict=True):
+            self._write.changeParam(servo_id, le_bytes(int(tick), size))
+        self._transact("sync write goal position", sdk.BROADCAST_ID, self._sync_write)
+        return ticks
+
+    def _sync_write(self) -> tuple[int, int]:
+        return self._write.txPacket(), 0
+
+    def _sync_read(self) -> tuple[int, int]:
+        if self.config.fast_sync_read:
+            return self._read.fastSyncRead(), 0
+        return self._read.txRxPacket(), 0
+
+    def read_state(self) -> JointReading:
+        """One sync read of present current, velocity and position of every servo."""
+        self._transact("sync read present state", sdk.BROADCAST_ID, self._sync_read)
+        n = len(self._ids)
+        pos, vel, cur, ticks = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
+        for k, (servo_id, joint) in enumerate(zip(self._ids, self.config.joints, strict=True)):
+            raw = [
+                to_signed(self._read.getData(servo_id, address, size), size)
+                for address, size in (ct.PRESENT_CURRENT, ct.PRESENT_VELOCITY, ct.PRESENT_POSITION)
+            ]
+            ticks[k] = raw[2]
+            pos[k] = ticks_to_rad(raw[2], joint.direction, joint.zero_offset_ticks)
+            vel[k] = joint.direction * raw[1] * ct.VELOCITY_RAD_S_PER_UNIT
+            cur[k] = joint.direction * raw[0] * ct.CURRENT_A_PER_UNIT
+        return JointReading(position=pos, velocity=vel, current=cur, ticks=ticks)
+
+    def read_health(self, index: int) -> ServoHealth:
+        """Hardware error status, input voltage and temperature of the joint at `index`."""
+        joint = self.config.joints[index]
+        error = self.read_register(joint.servo_id, ct.HARDWARE_ERROR_STATUS)
+        address, length = ct.HEALTH_BLOCK
+        data: list[int] = []
+
+        def read_block() -> tuple:
+            nonlocal data
+            data, result, err = self._ph.readTxRx(self._port, joint.servo_id, address, length)
+            return 0, result, err
+
+        self._transact(f"read address {address}", joint.servo_id, read_block)
+        voltage = (data[0] | data[1] << 8) * ct.VOLTAGE_V_PER_UNIT
+        return ServoHealth(joint.name, joint.servo_id, error, voltage, float(data[2]))
+
+    def next_health(self) -> ServoHealth:
+        """Health of the next servo in turn, so diagnostics cost one servo per call."""
+        health = self.read_health(self._health_index)
+        self._health_index = (self._health_index + 1) % len(self._ids)
+        return health
+
+    # fail-safe -------------------------------------------------------------------------------
+
+    def torque_off_failsafe(self) -> list[int]:
+        """Try hard to turn torque off everywhere; never raises. Returns unconfirmed IDs.
+
+        A broadcast write reaches every servo that still listens in one packet, then each servo
+        is asked once more with acknowledgement so the caller can report which ones may still
+        hold torque.
+        """
+        unconfirmed = list(self._ids)
+        try:
+            if not self._port.is_open:
+                return unconfirmed
+            self._port.is_using = False  # an exception mid-transaction can leave it set
+            address = ct.TORQUE_ENABLE[0]
+            self._ph.write1ByteTxOnly(self._port, sdk.BROADCAST_ID, address, 0)
+            for servo_id in self._ids:
+                try:
+                    result, _ = self._ph.write1ByteTxRx(self._port, servo_id, address, 0)
+                except Exception:  # noqa: BLE001 - the fail-safe must reach every servo
+                    self._port.is_using = False
+                    continue
+                if result == sdk.COMM_SUCCESS:
+                    unconfirmed.remove(servo_id)
+        except Exception:  # noqa: BLE001 - never raise from the fail-safe
+            pass
+        return unconfirmed

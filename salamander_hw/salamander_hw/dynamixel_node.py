@@ -1,0 +1,245 @@
+"""Lifecycle node for the Dynamixel servos: joint_targets in, joint_states and diagnostics out.
+
+configure = open the port, ping every servo, read positions; activate = registers, torque on,
+slow move to the rest posture, then follow `joint_targets`; deactivate / shutdown / Ctrl-C =
+torque off. With `autostart` the node runs configure and activate itself, because the pip ROS
+route has no `ros2 lifecycle` CLI. All numbers live in DynamixelBus and SafetyMonitor.
+"""
+
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.executors import ExternalShutdownException
+from rclpy.lifecycle import Node, State, TransitionCallbackReturn
+from rclpy.qos import QoSProfile
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from salamander_hw import hw_params
+from salamander_hw.dynamixel_bus import DynamixelBus, DynamixelError, ServoHealth
+from salamander_hw.safety import Mode, SafetyMonitor, order_targets
+
+HEALTH_EVERY = 5  # control cycles between two round-robin health reads (one servo each)
+
+
+class DynamixelNode(Node):
+    """Owns the bus; one timer does read -> safety step -> write, so the bus has one user."""
+
+    def __init__(self) -> None:
+        """Declare parameters and the always-present interfaces; the bus waits for configure."""
+        super().__init__("dynamixel_node")
+        hw_params.declare(self)
+        self.settings = hw_params.read(self)
+        self.bus: DynamixelBus | None = None
+        self.monitor = SafetyMonitor(self.settings.safety)
+        self.names = [j.name for j in self.settings.bus.joints]
+        self.torque_on = False
+        self.present = None
+        self.health: dict[int, ServoHealth] = {}
+        self.cycle = 0
+        self.timer = None
+        self.state_pub = self.create_publisher(JointState, "joint_states", 10)
+        self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        # keep-last 1: only the newest target matters; RELIABLE (the default) so that
+        # `ros2 topic pub` and the TG node, both reliable, match.
+        self.create_subscription(JointState, "joint_targets", self.on_targets, QoSProfile(depth=1))
+        self.create_service(Trigger, "~/emergency_stop", self.on_emergency_stop)
+        self.create_timer(1.0, self.publish_diagnostics)
+
+    # lifecycle ---------------------------------------------------------------------------------
+
+    def on_configure(self, state: State) -> TransitionCallbackReturn:
+        """Open the port, check every servo, read where the joints are."""
+        self.bus = DynamixelBus(self.settings.bus)
+        try:
+            self.bus.open()
+            self.bus.ping_all()
+            self.present = self.bus.read_state().position
+        except DynamixelError as exc:
+            self.get_logger().error(f"configure failed: {exc}")
+            self.bus.torque_off_failsafe()
+            self.bus.close()
+            self.bus = None
+            return TransitionCallbackReturn.FAILURE
+        self.get_logger().info(f"{len(self.names)} servos found on {self.settings.bus.port}")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: State) -> TransitionCallbackReturn:
+        """Registers, goals = present (no jump), torque on, Bus Watchdog, then home and follow."""
+        try:
+            self.bus.configure()
+            self.present = self.bus.read_state().position
+            self.bus.write_goal_positions(self.present)
+            self.bus.set_torque(True)
+            self.bus.arm_watchdog()
+        except DynamixelError as exc:
+            self.get_logger().error(f"activate failed: {exc}")
+            self.bus.torque_off_failsafe()
+            return TransitionCallbackReturn.FAILURE
+        self.torque_on = True
+        self.monitor.activate(self.present, time.monotonic())
+        self.timer = self.create_timer(1.0 / self.settings.control_rate_hz, self.control_cycle)
+        self.get_logger().info("torque on, moving to the rest posture")
+        return super().on_activate(state)
+
+    def on_deactivate(self, state: State) -> TransitionCallbackReturn:
+        """Stop the loop and turn torque off."""
+        self.stop_loop()
+        self.monitor.deactivate()
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: State) -> TransitionCallbackReturn:
+        """Close the port."""
+        if self.bus is not None:
+            self.bus.close()
+            self.bus = None
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: State) -> TransitionCallbackReturn:
+        """Torque off and close, from whatever state."""
+        self.release()
+        return TransitionCallbackReturn.SUCCESS
+
+    def stop_loop(self) -> None:
+        """Cancel the control timer and turn torque off (never raises)."""
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+            self.timer = None
+        if self.bus is not None:
+            unconfirmed = self.bus.torque_off_failsafe()
+            if unconfirmed:
+                self.get_logger().error(f"torque off not confirmed by IDs {unconfirmed}")
+        self.torque_on = False
+
+    def release(self) -> None:
+        """Torque off and close the port; used on shutdown and Ctrl-C."""
+        self.stop_loop()
+        self.on_cleanup(None)
+
+    # callbacks ---------------------------------------------------------------------------------
+
+    def on_targets(self, msg: JointState) -> None:
+        """Store targets by joint name; staleness is judged on arrival time (steady clock)."""
+        targets = order_targets(msg.name, msg.position, self.names)
+        if targets is None:
+            self.get_logger().warning("joint_targets without all joints or not finite: ignored")
+            return
+        self.monitor.on_targets(targets, time.monotonic())
+
+    def on_emergency_stop(self, request: Trigger.Request, response: Trigger.Response):
+        """Latch torque off now; only re-activation (deactivate, activate) releases it."""
+        self.monitor.emergency_stop()
+        if self.bus is not None:
+            unconfirmed = self.bus.torque_off_failsafe()
+            response.message = (
+                f"torque off; unconfirmed IDs {unconfirmed}"
+                if unconfirmed
+                else ("torque off on every servo; re-activate to resume")
+            )
+        self.torque_on = False
+        self.get_logger().warning("emergency stop")
+        response.success = True
+        return response
+
+    def control_cycle(self) -> None:
+        """Read, decide, write: one bus round per timer tick."""
+        now = time.monotonic()
+        self.cycle += 1
+        try:
+            reading = self.bus.read_state()
+            self.present = reading.position
+            self.monitor.on_comm(True)
+            self.publish_state(reading)
+            if self.cycle % HEALTH_EVERY == 0:
+                health = self.bus.next_health()
+                self.health[health.servo_id] = health
+        except DynamixelError as exc:
+            self.get_logger().warning(f"bus: {exc}", throttle_duration_sec=1.0)
+            self.monitor.on_comm(False)
+        mode_before = self.monitor.mode
+        command = self.monitor.step(self.present, now)
+        if self.monitor.mode is not mode_before:
+            self.get_logger().info(f"{self.monitor.mode.value}: {self.monitor.reason}")
+        if not command.torque:
+            if self.torque_on:
+                self.stop_loop()
+            return
+        try:
+            self.bus.write_goal_positions(command.goal)
+        except DynamixelError as exc:
+            self.get_logger().warning(f"bus: {exc}", throttle_duration_sec=1.0)
+            self.monitor.on_comm(False)
+
+    def publish_state(self, reading) -> None:
+        """joint_states in the joint order of the paper."""
+        msg = JointState()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.name = self.names
+        msg.position = reading.position.tolist()
+        msg.velocity = reading.velocity.tolist()
+        msg.effort = reading.current.tolist()  # motor current [A], not torque
+        self.state_pub.publish(msg)
+
+    def publish_diagnostics(self) -> None:
+        """One status for the node's mode, one per servo from the round-robin health reads."""
+        array = DiagnosticArray()
+        array.header.stamp = self.get_clock().now().to_msg()
+        mode = self.monitor.mode
+        bad = mode in (Mode.FAULT, Mode.ESTOP, Mode.LIMP)
+        counters = self.bus.counters if self.bus is not None else None
+        values = {"mode": mode.value, "cycles": self.cycle}
+        if counters is not None:
+            values.update(retries=counters.retries, failures=counters.failures)
+        array.status.append(status(self.get_name() + ": bus", bad, self.monitor.reason, values))
+        for h in self.health.values():
+            array.status.append(
+                status(
+                    f"{self.get_name()}: {h.name} (ID {h.servo_id})",
+                    bool(h.hardware_error),
+                    h.error_text or "OK",
+                    {
+                        "voltage_V": f"{h.voltage:.1f}",
+                        "temperature_C": h.temperature,
+                        "hardware_error": h.hardware_error,
+                    },
+                )  # fmt: skip
+            )
+        self.diag_pub.publish(array)
+
+
+def status(name: str, error: bool, message: str, values: dict) -> DiagnosticStatus:
+    """A DiagnosticStatus with its key/values as strings."""
+    level = DiagnosticStatus.ERROR if error else DiagnosticStatus.OK
+    kv = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+    return DiagnosticStatus(level=level, name=name, message=message, values=kv)
+
+
+def autostart(node: DynamixelNode) -> bool:
+    """Configure and activate without the lifecycle CLI; False if either transition failed."""
+    success = TransitionCallbackReturn.SUCCESS
+    return node.trigger_configure() == success and node.trigger_activate() == success
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the node; torque goes off however it ends. Exit code 1 if autostart fails."""
+    rclpy.init(args=args)
+    node = DynamixelNode()
+    failed = False
+    try:
+        if node.settings.autostart and not autostart(node):
+            failed = True
+        else:
+            rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.release()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    if failed:
+        raise SystemExit(1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,114 @@
+"""Publishes the planar `body_pose` from the simulator's girdle positions or from Qualisys.
+
+Both sources go through salamander.pose.body_pose_from_girdles, so the pose the policy saw in
+training is the pose it gets on the robot.
+"""
+
+import asyncio
+import math
+import threading
+
+import rclpy
+from geometry_msgs.msg import PoseStamped
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from salamander.pose import body_pose_from_girdles
+from salamander_mocap.qualisys_source import (
+    PoseSample,
+    QualisysConfig,
+    QualisysSource,
+    stream_rate,
+)
+
+# Sensor-data-like: keep only the newest pose. RELIABLE, unlike rclpy's qos_profile_sensor_data
+# (BEST_EFFORT), because a best-effort publisher cannot serve the default (reliable)
+# subscribers of the policy node or `ros2 topic echo`; on loopback/LAN reliable costs nothing.
+POSE_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE)
+
+
+class MocapNode(Node):
+    """One publisher; the source is chosen once by the `source` parameter."""
+
+    def __init__(self) -> None:
+        """Read parameters into typed values and start the chosen source."""
+        super().__init__("mocap_node")
+        source = self.declare_parameter("source", "sim").value
+        self.frame_id = self.declare_parameter("frame_id", "world").value
+        self.pub = self.create_publisher(PoseStamped, "body_pose", POSE_QOS)
+        self.qualisys: QualisysSource | None = None
+        self.loop: asyncio.AbstractEventLoop | None = None
+        if source == "sim":
+            # Imported here: only the sim branch needs the generated message package.
+            from salamander_msgs.msg import GirdlePositions
+
+            self.create_subscription(GirdlePositions, "sim/girdle_positions", self.on_girdles, POSE_QOS)
+        elif source == "qualisys":
+            self.start_qualisys()
+        else:
+            raise ValueError(f"parameter source must be 'sim' or 'qualisys', got {source!r}")
+
+    def on_girdles(self, msg) -> None:
+        """Sim: the stamp of the girdle message (sim time) carries over."""
+        front = (msg.front.x, msg.front.y)
+        hind = (msg.hind.x, msg.hind.y)
+        try:
+            x, y, yaw = body_pose_from_girdles(front, hind)
+        except ValueError as exc:
+            self.get_logger().warning(f"no pose: {exc}", throttle_duration_sec=1.0)
+            return
+        self.publish(x, y, yaw, msg.header.stamp)
+
+    def start_qualisys(self) -> None:
+        """Run the asyncio Qualisys client in its own thread and event loop."""
+        config = QualisysConfig(
+            host=self.declare_parameter("qualisys_host", "127.0.0.1").value,
+            port=self.declare_parameter("qualisys_port", 22223).value,
+            front=self.declare_parameter("front_name", "front_girdle").value,
+            hind=self.declare_parameter("hind_name", "hind_girdle").value,
+            use_6d=self.declare_parameter("use_6d", False).value,
+            frames=stream_rate(self.declare_parameter("stream_rate_hz", 0.0).value),
+        )
+        self.loop = asyncio.new_event_loop()
+        self.qualisys = QualisysSource(config, self.on_sample)
+        threading.Thread(target=self.loop.run_until_complete, args=(self.qualisys.run(),),
+                         daemon=True).start()  # fmt: skip
+
+    def on_sample(self, sample: PoseSample) -> None:
+        """Qualisys: stamped with the receive time (ROS clock), see qualisys_source."""
+        x, y, yaw = sample.pose
+        self.publish(x, y, yaw, self.get_clock().now().to_msg())
+
+    def publish(self, x: float, y: float, yaw: float, stamp) -> None:
+        """Planar pose: z = 0, orientation a rotation about z."""
+        msg = PoseStamped()
+        msg.header.stamp = stamp
+        msg.header.frame_id = self.frame_id
+        msg.pose.position.x, msg.pose.position.y = float(x), float(y)
+        msg.pose.orientation.z = math.sin(yaw / 2.0)
+        msg.pose.orientation.w = math.cos(yaw / 2.0)
+        self.pub.publish(msg)
+
+    def stop(self) -> None:
+        """Stop the Qualisys client (if any) from its loop's thread."""
+        if self.qualisys is not None and self.loop is not None:
+            self.loop.call_soon_threadsafe(self.qualisys.stop)
+
+
+def main(args: list[str] | None = None) -> None:
+    """Spin until Ctrl-C or external shutdown."""
+    rclpy.init(args=args)
+    node = MocapNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.stop()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
