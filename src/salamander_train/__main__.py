@@ -1,8 +1,13 @@
 """Command line of the offline tool: train, eval, plot, export, bench, model."""
 
 import argparse
+import os
 import sys
 from pathlib import Path
+
+# Idle OpenMP threads of torch must sleep, not spin: they share the cores with MuJoCo's worker
+# threads, and spinning made a training run 3x slower whenever anything else ran (measured).
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
 def _train(args: argparse.Namespace) -> None:
@@ -43,7 +48,7 @@ def _model(args: argparse.Namespace) -> None:
         mujoco.viewer.launch(mujoco.MjModel.from_xml_path(str(scene)))
 
 
-SUBCOMMAND_MODULES = ("bench",)
+SUBCOMMAND_MODULES = ("evaluate", "plots", "export", "bench")
 """Modules that each register one sub-command through add_parser(subparsers)."""
 
 

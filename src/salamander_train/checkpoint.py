@@ -5,15 +5,11 @@ core's `export_policy` and loaded back with `load_policy`, so evaluation runs ex
 and metadata checks that deployment runs, not a second copy of the actor.
 """
 
-import contextlib
-import sys
 import tempfile
-from collections.abc import Iterator
 from pathlib import Path
 
 import yaml
 
-from salamander.config import ConfigError
 from salamander.policy_io import (
     METADATA_FILE,
     WEIGHTS_FILE,
@@ -37,9 +33,9 @@ def checkpoint_action_space(ckpt: dict, source: str | Path) -> str:
     """'phase' or 'joint' from the actor's input width (20 = phase, 21 = end-to-end joint)."""
     try:
         first = actor_mlp_state(ckpt)["0.weight"]
-    except (PolicyFileError, KeyError):
+    except (PolicyFileError, KeyError, AttributeError, TypeError):
         raise PolicyFileError(f"{source}: checkpoint actor has no MLP input layer") from None
-    width = int(first.shape[1]) if first.ndim == 2 else -1
+    width = int(first.shape[1]) if getattr(first, "ndim", 0) == 2 else -1
     for space in ACTION_SPACES:
         if width == _obs_dim(space):
             return space
@@ -82,13 +78,3 @@ def load_any(path: str | Path) -> Policy:
         policy = load_policy(export_checkpoint(path, tmp))
     policy.metadata["source_checkpoint"] = str(path)
     return policy
-
-
-@contextlib.contextmanager
-def cli_errors() -> Iterator[None]:
-    """Turn file and configuration errors into one `error: ...` line on stderr and exit code 2."""
-    try:
-        yield
-    except (PolicyFileError, ConfigError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        raise SystemExit(2) from None

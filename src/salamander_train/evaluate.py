@@ -1,0 +1,174 @@
+"""`eval`: deterministic rollouts of a policy per gait, the INTERFACES.md metrics, JSON + table.
+
+The paper evaluates tracking over 10 rollouts of 100 s (deviation angle, deviation distance) and
+cumulative reward over 25 s x 3 repetitions; one batch of rollouts serves both, the reward being
+summed over the first min(duration, 25) s of every rollout.
+"""
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+from salamander.gaits import GAITS
+from salamander_train import metrics
+from salamander_train.checkpoint import load_any
+from salamander_train.cli import cli_errors, fail
+from salamander_train.files import atomic_write_text
+from salamander_train.rollout import Command, Rollouts, rollout
+from salamander_train.success import success_block
+
+REWARD_WINDOW_S = 25.0
+"""The paper's cumulative-reward protocol: 25 s per rollout."""
+
+
+def parse_gait_sequence(text: str) -> list[int]:
+    """Comma-separated repertoire numbers, in order, repeats allowed (e.g. 1,4,2,3,5,6)."""
+    try:
+        numbers = [int(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected gait numbers like 1,2,5, got {text!r}") from None
+    if not numbers or any(not 1 <= n <= len(GAITS) for n in numbers):
+        raise argparse.ArgumentTypeError(f"gaits must be in 1..{len(GAITS)}, got {text!r}")
+    return numbers
+
+
+def parse_gaits(text: str) -> list[int]:
+    """`all` or a comma-separated list of repertoire numbers (each evaluated once)."""
+    if text.strip().lower() == "all":
+        return [g.number for g in GAITS]
+    return list(dict.fromkeys(parse_gait_sequence(text)))
+
+
+def parse_command(text: str) -> Command:
+    """`HEADING,TURN`: heading psi* in rad or `none`, turn -1, 0 or 1."""
+    try:
+        heading_text, turn_text = (t.strip() for t in text.split(","))
+        heading = None if heading_text.lower() == "none" else float(heading_text)
+        return Command.custom(heading, int(turn_text))
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(f"expected HEADING,TURN (e.g. 0.785,0 or none,-1): {err}"
+                                         ) from None
+
+
+def summarize(command: Command, rollouts: Rollouts, robots: slice, window_s: float) -> dict:
+    """One gait's entry of the JSON: mean/std over its episodes; null where a metric does not apply."""
+    pose, duration = rollouts.pose[robots], rollouts.duration
+    disp = metrics.net_displacement(pose)
+    heading = command.heading
+    translational = command.translates and command.turn == 0
+    return {
+        "gait": command.gait, "name": command.name, "category": command.category,
+        "heading_rad": heading, "turn": command.turn,
+        "deviation_angle_deg": (metrics.mean_std(metrics.deviation_angle_deg(disp, heading))
+                                if translational else None),
+        "deviation_distance_m": (None if command.translates
+                                 else metrics.mean_std(metrics.deviation_distance_m(pose))),
+        "cumulative_reward": metrics.mean_std(
+            metrics.cumulative_reward(rollouts.reward[robots], rollouts.dt, window_s)),
+        "speed_mps": metrics.mean_std(metrics.speed_mps(pose, duration)),
+        "yaw_rate_rps": metrics.mean_std(metrics.yaw_rate_rps(pose, duration)),
+        "progress_m": metrics.mean_std(metrics.progress_m(pose, heading)) if command.translates else None,
+    }
+
+
+def evaluate(checkpoint: str, commands: list[Command], episodes: int, duration: float,
+             seed: int, progress: bool = False) -> dict:
+    """Roll out `checkpoint` and return the `eval --json` document."""
+    policy = load_any(checkpoint)
+    rollouts = rollout(policy, commands, episodes, duration, seed, progress)
+    window = min(rollouts.duration, REWARD_WINDOW_S)
+    results = [(c, summarize(c, rollouts, robots, window)) for c, robots in rollouts.groups()]
+    return {
+        "checkpoint": str(checkpoint),
+        "action_space": policy.action_space,
+        "episodes": episodes,
+        "duration_s": rollouts.duration,
+        "seed": seed,
+        "cumulative_reward_window_s": window,
+        "gaits": [entry for _, entry in results],
+        "success": success_block(results),
+    }
+
+
+def _cell(metric: dict | None, digits: int) -> str:
+    if metric is None:
+        return "-"
+    return f"{metric['mean']:.{digits}f} ± {metric['std']:.{digits}f}"
+
+
+def markdown(doc: dict) -> str:
+    """The JSON's per-gait metrics and verdicts as a Markdown table."""
+    verdict = {g["gait"]: ("pass" if g["passed"] else "FAIL") for g in doc["success"]["gaits"]}
+    window = doc["cumulative_reward_window_s"]
+    head = ["gait", "name", "category", "dev. angle [deg]", "dev. dist. [m]",
+            f"cum. reward ({window:g} s)", "speed [m/s]", "yaw rate [rad/s]", "progress [m]", "bar"]
+    rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for g in doc["gaits"]:
+        cells = [str(g["gait"]), g["name"], g["category"], _cell(g["deviation_angle_deg"], 2),
+                 _cell(g["deviation_distance_m"], 3), _cell(g["cumulative_reward"], 2),
+                 _cell(g["speed_mps"], 4), _cell(g["yaw_rate_rps"], 4), _cell(g["progress_m"], 3),
+                 verdict.get(g["gait"], "-")]
+        rows.append("| " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def success_lines(block: dict) -> str:
+    """Human summary of the success block."""
+    failed = ", ".join(map(str, block["failed_gaits"])) or "none"
+    verdict = "MET" if block["meets_bar"] else "NOT MET"
+    scope = "" if block["repertoire_complete"] else " (only part of the repertoire was evaluated)"
+    return (f"success bar: {verdict}{scope}; failed gaits: {failed}\n"
+            + "\n".join(f"  {k}: {v}" for k, v in block["criteria"].items()))
+
+
+def _rounded(x):
+    """Floats to 6 decimals for a readable JSON; exact enough for metres, degrees and rewards."""
+    if isinstance(x, float):
+        return round(x, 6) if math.isfinite(x) else None
+    if isinstance(x, dict):
+        return {k: _rounded(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_rounded(v) for v in x]
+    if isinstance(x, np.bool_ | np.integer | np.floating):
+        return _rounded(x.item())
+    return x
+
+
+def run(args: argparse.Namespace) -> None:
+    commands = [args.command] if args.command is not None else [Command.from_gait(n) for n in args.gaits]
+    if args.episodes < 1:
+        fail("--episodes must be >= 1")
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        fail("--duration must be a positive number of seconds")
+    t0 = time.perf_counter()
+    with cli_errors():
+        doc = evaluate(args.checkpoint, commands, args.episodes, args.duration, args.seed, progress=True)
+    wall = time.perf_counter() - t0
+    doc["wall_clock_s"] = round(wall, 1)
+    doc = _rounded(doc)
+    print(markdown(doc))
+    print()
+    print(success_lines(doc["success"]))
+    print(f"eval: {len(commands)} command(s) x {args.episodes} episode(s) x {doc['duration_s']:g} s "
+          f"in {wall:.1f} s wall-clock")
+    if args.json:
+        atomic_write_text(args.json, json.dumps(doc, indent=2) + "\n")
+        print(f"wrote {args.json}")
+
+
+def add_parser(sub) -> None:
+    e = sub.add_parser("eval", help="evaluate a policy on the gait repertoire (JSON + table)")
+    e.add_argument("--checkpoint", required=True,
+                   help="training checkpoint model_*.pt, or an exported policy dir / its policy.json")
+    e.add_argument("--gaits", type=parse_gaits, default=parse_gaits("all"), help="all, or e.g. 1,2,5")
+    e.add_argument("--episodes", type=int, default=10, help="rollouts per gait")
+    e.add_argument("--duration", type=float, default=100.0, help="seconds per rollout")
+    e.add_argument("--command", type=parse_command, default=None, metavar="HEADING,TURN",
+                   help="one custom command instead of the repertoire (gait 0): heading in rad or "
+                        "'none', turn -1/0/1")
+    e.add_argument("--seed", type=int, default=0, help="seeds the initial phases")
+    e.add_argument("--json", default=None, metavar="OUT", help="write the metrics to this file")
+    e.set_defaults(func=run)

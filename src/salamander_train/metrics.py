@@ -1,0 +1,70 @@
+"""Evaluation metrics of recorded rollouts (shared/INTERFACES.md, `eval --json`).
+
+Pure functions of pose and reward arrays, batched over episodes, so that tests can check them
+against numbers worked out by hand. Directions are measured in the body frame at the start of the
+rollout, where the command psi* is defined.
+"""
+
+import numpy as np
+
+from salamander.pose import pose_change, wrap_angle
+
+
+def net_displacement(pose: np.ndarray) -> np.ndarray:
+    """(N, 2) final minus initial body origin, in the body frame at the start; pose (N, T+1, 3)."""
+    return pose_change(pose[:, 0], pose[:, -1])[:, :2]
+
+
+def unwrapped_yaw(yaw: np.ndarray) -> np.ndarray:
+    """Yaw along the last axis made continuous, so turns past +-pi keep adding up."""
+    return np.unwrap(np.asarray(yaw, dtype=float), axis=-1)
+
+
+def net_yaw_change(pose: np.ndarray) -> np.ndarray:
+    """(N,) signed total yaw change [rad] over the rollout (positive: counterclockwise)."""
+    yaw = unwrapped_yaw(pose[..., 2])
+    return yaw[:, -1] - yaw[:, 0]
+
+
+def deviation_angle_deg(displacement: np.ndarray, heading: float) -> np.ndarray:
+    """(N,) angle [deg, 0..180] between the commanded direction psi* and the net displacement."""
+    d = np.asarray(displacement, dtype=float)
+    return np.degrees(np.abs(wrap_angle(np.arctan2(d[:, 1], d[:, 0]) - heading)))
+
+
+def deviation_distance_m(pose: np.ndarray) -> np.ndarray:
+    """(N,) distance [m] between the final and the initial body origin."""
+    return np.hypot(*(pose[:, -1, :2] - pose[:, 0, :2]).T)
+
+
+def progress_m(pose: np.ndarray, heading: float) -> np.ndarray:
+    """(N,) distance travelled along the commanded direction psi* of the body frame [m].
+
+    Each step's displacement is taken in the body frame the robot had at that step, so a curved
+    gait, whose heading turns with the body, is credited for moving along psi* as it circles;
+    without yaw drift this equals the net displacement projected on psi*. Negative: backwards.
+    """
+    steps = pose_change(pose[:, :-1], pose[:, 1:])[..., :2].sum(axis=1)
+    return steps[:, 0] * np.cos(heading) + steps[:, 1] * np.sin(heading)
+
+
+def speed_mps(pose: np.ndarray, duration: float) -> np.ndarray:
+    """(N,) net displacement / duration [m/s]."""
+    return deviation_distance_m(pose) / duration
+
+
+def yaw_rate_rps(pose: np.ndarray, duration: float) -> np.ndarray:
+    """(N,) net (unwrapped) yaw change / duration [rad/s], signed."""
+    return net_yaw_change(pose) / duration
+
+
+def cumulative_reward(reward: np.ndarray, dt: float, window_s: float) -> np.ndarray:
+    """(N,) undiscounted sum of the per-step rewards over the first `window_s` seconds."""
+    steps = min(reward.shape[1], max(1, round(window_s / dt)))
+    return reward[:, :steps].sum(axis=1)
+
+
+def mean_std(values: np.ndarray) -> dict[str, float]:
+    """{"mean", "std"} over episodes (population std, as the paper's mean +- std over rollouts)."""
+    v = np.asarray(values, dtype=float)
+    return {"mean": float(v.mean()), "std": float(v.std())}

@@ -1,0 +1,66 @@
+"""The offline CLI end to end on a tiny run: train, resume, export, and parity with the runner."""
+
+import dataclasses
+import shutil
+
+import numpy as np
+import pytest
+import torch
+import yaml
+from rsl_rl.runners import OnPolicyRunner
+from tensordict import TensorDict
+from train_cli import cli
+
+from salamander.env import SalamanderEnv
+from salamander.policy_io import load_checkpoint, load_policy
+from salamander_train.checkpoint import load_any
+from salamander_train.presets import load_preset
+from salamander_train.train import latest_checkpoint, runner_config
+
+
+def test_train_writes_checkpoint_config_and_logs(smoke_run):
+    ckpt = latest_checkpoint(smoke_run)
+    assert ckpt is not None and load_checkpoint(ckpt)["iter"] == 1
+    cfg = yaml.safe_load((smoke_run / "config.yaml").read_text())
+    assert cfg["train"]["env"]["num_envs"] == 4 and cfg["train"]["runner"]["num_steps_per_env"] == 8
+    assert any(smoke_run.glob("events.out.tfevents.*"))
+
+
+def test_resume_continues_the_iteration_count(smoke_run, tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(smoke_run, run)
+    before = load_checkpoint(latest_checkpoint(run))["iter"]
+    r = cli("train", "--preset", "cpu", "--iterations", "4", "--num-envs", "4", "--steps-per-env", "8",
+            "--run-dir", str(run), "--resume")
+    assert r.returncode == 0, r.stderr[-2000:]
+    after = load_checkpoint(latest_checkpoint(run))["iter"]
+    assert after == 3 and after > before
+
+
+def test_export_is_loadable(smoke_policy, smoke_checkpoint):
+    policy = load_policy(smoke_policy)
+    assert policy.action_space == "phase"
+    assert policy.metadata["iteration"] == load_checkpoint(smoke_checkpoint)["iter"]
+    assert policy.metadata["network"]["hidden_dims"] == [256, 128, 64]
+
+
+@pytest.fixture(scope="module")
+def runner_policy(smoke_checkpoint):
+    """The training runner's own inference policy, restored from the checkpoint."""
+    cfg = load_preset("cpu")
+    env = SalamanderEnv(dataclasses.replace(cfg.env, num_envs=4, threads=1))
+    runner = OnPolicyRunner(env, runner_config(cfg), log_dir=None, device="cpu")
+    runner.load(str(smoke_checkpoint))
+    yield runner.get_inference_policy(), env
+    env.close()
+
+
+def test_exported_policy_matches_the_runner(runner_policy, smoke_policy, smoke_checkpoint):
+    policy, env = runner_policy
+    rng = np.random.default_rng(3)
+    obs = np.concatenate([env.get_observations()["policy"].numpy(),
+                          rng.uniform(-1.0, 1.0, size=(64, 20)).astype(np.float32)])
+    with torch.no_grad():
+        want = policy(TensorDict({"policy": torch.as_tensor(obs)}, batch_size=[len(obs)])).numpy()
+    np.testing.assert_allclose(load_policy(smoke_policy)(obs), want, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(load_any(smoke_checkpoint)(obs), want, rtol=0, atol=1e-6)

@@ -1,0 +1,136 @@
+"""Evaluation metrics and the success bar against values worked out by hand."""
+
+import math
+
+import numpy as np
+import pytest
+
+from salamander_train import metrics
+from salamander_train.evaluate import summarize
+from salamander_train.rollout import Command, Rollouts
+from salamander_train.success import gait_checks, success_block
+
+
+def _pose(*rows):
+    """(1, T+1, 3) from (x, y, yaw) rows."""
+    return np.array([rows], dtype=float)
+
+
+def test_deviation_angle_of_a_diagonal_displacement():
+    assert metrics.deviation_angle_deg(np.array([[1.0, 1.0]]), 0.0)[0] == pytest.approx(45.0)
+    # psi* = pi (backward), displacement straight back: no deviation; sideways: 90 deg
+    assert metrics.deviation_angle_deg(np.array([[-2.0, 0.0]]), math.pi)[0] == pytest.approx(0.0, abs=1e-9)
+    assert metrics.deviation_angle_deg(np.array([[0.0, 1.0]]), math.pi)[0] == pytest.approx(90.0)
+    # psi* = 7 pi / 4 and displacement at -pi/4 + 10 deg: wraps to 10 deg, not 350
+    a = -math.pi / 4 + math.radians(10)
+    assert metrics.deviation_angle_deg(np.array([[math.cos(a), math.sin(a)]]), 7 * math.pi / 4)[0] == \
+        pytest.approx(10.0)
+
+
+def test_displacement_is_measured_in_the_start_body_frame():
+    # robot starts at (1, 2) facing +y (yaw pi/2) and ends at (1, 3): 1 m straight ahead
+    pose = _pose((1.0, 2.0, math.pi / 2), (5.0, 5.0, 0.0), (1.0, 3.0, math.pi / 2))
+    np.testing.assert_allclose(metrics.net_displacement(pose), [[1.0, 0.0]], atol=1e-12)
+    assert metrics.deviation_angle_deg(metrics.net_displacement(pose), 0.0)[0] == pytest.approx(0.0, abs=1e-6)
+    straight = _pose((1.0, 2.0, math.pi / 2), (1.0, 3.0, math.pi / 2))
+    assert metrics.progress_m(straight, math.pi)[0] == pytest.approx(-1.0)
+
+
+def test_progress_follows_a_curved_path():
+    # a full counterclockwise circle of radius 1, heading tangent: net displacement 0, but every
+    # step goes straight ahead in the body frame, so progress along psi* = 0 is the path length
+    t = np.linspace(0.0, 2 * math.pi, 401)
+    pose = np.stack([np.sin(t), 1 - np.cos(t), t], axis=-1)[None]
+    assert metrics.progress_m(pose, 0.0)[0] == pytest.approx(2 * math.pi, rel=1e-3)
+    assert abs(metrics.progress_m(pose, math.pi / 2)[0]) < 0.05
+
+
+def test_deviation_distance_and_speed():
+    pose = _pose((0.5, 0.5, 0.0), (9.0, 9.0, 1.0), (0.5 + 0.3, 0.5 - 0.4, 2.0))
+    assert metrics.deviation_distance_m(pose)[0] == pytest.approx(0.5)
+    assert metrics.speed_mps(pose, 10.0)[0] == pytest.approx(0.05)
+
+
+def test_yaw_rate_unwraps_across_pi():
+    # counterclockwise through +pi: 3.0 -> -3.0 is +0.283 rad, not -6.0
+    yaw = [3.0, -3.0, -2.0]
+    pose = _pose(*[(0.0, 0.0, y) for y in yaw])
+    total = (2 * math.pi - 6.0) + 1.0
+    assert metrics.net_yaw_change(pose)[0] == pytest.approx(total)
+    assert metrics.yaw_rate_rps(pose, 2.0)[0] == pytest.approx(total / 2.0)
+    # clockwise, two full turns in steps of -1 rad, wrapped as measured
+    turns = -np.arange(0.0, 4 * math.pi, 1.0)
+    wrapped = (turns + math.pi) % (2 * math.pi) - math.pi
+    pose = _pose(*[(0.0, 0.0, y) for y in wrapped])
+    assert metrics.net_yaw_change(pose)[0] == pytest.approx(turns[-1])
+
+
+def test_cumulative_reward_window_and_mean_std():
+    reward = np.array([[1.0, 2.0, 3.0, 4.0], [0.0, 0.0, 1.0, 1.0]])
+    np.testing.assert_allclose(metrics.cumulative_reward(reward, 0.1, 0.2), [3.0, 0.0])
+    np.testing.assert_allclose(metrics.cumulative_reward(reward, 0.1, 25.0), [10.0, 2.0])
+    assert metrics.mean_std(np.array([1.0, 3.0])) == {"mean": 2.0, "std": 1.0}
+
+
+def _rollouts(commands, poses, reward=None):
+    pose = np.array(poses, dtype=float)
+    n, t1 = pose.shape[:2]
+    reward = np.ones((n, t1 - 1)) if reward is None else reward
+    return Rollouts(commands, 1, 0.1, pose, None, None, reward, np.zeros((n, t1 - 1, 3)))
+
+
+def test_summarize_applies_each_metric_to_its_gaits():
+    fwd, rot, curved = Command.from_gait(1), Command.from_gait(5), Command.from_gait(8)
+    poses = [[(0, 0, 0), (0.5, 0.0, 0.0), (1.0, 1.0, 0.0)],  # 45 deg off forward
+             [(0, 0, 0), (0.0, 0.0, -0.1), (0.3, 0.4, -0.2)],
+             [(0, 0, 0), (0.1, 0.0, 0.1), (0.2, 0.1, 0.4)]]
+    rec = _rollouts([fwd, rot, curved], poses)
+    a = summarize(fwd, rec, slice(0, 1), 25.0)
+    assert a["deviation_angle_deg"]["mean"] == pytest.approx(45.0) and a["deviation_distance_m"] is None
+    assert a["speed_mps"]["mean"] == pytest.approx(math.sqrt(2) / 0.2)
+    assert a["cumulative_reward"]["mean"] == pytest.approx(2.0)
+    b = summarize(rot, rec, slice(1, 2), 25.0)
+    assert b["deviation_angle_deg"] is None and b["progress_m"] is None
+    assert b["deviation_distance_m"]["mean"] == pytest.approx(0.5)
+    assert b["yaw_rate_rps"]["mean"] == pytest.approx(-1.0)
+    c = summarize(curved, rec, slice(2, 3), 25.0)
+    assert c["deviation_angle_deg"] is None and c["deviation_distance_m"] is None
+    assert c["progress_m"]["mean"] == pytest.approx(0.1 + 0.1 * (math.cos(0.1) + math.sin(0.1)))  # per-step body frame
+    assert gait_checks(fwd, a) == {"deviation_angle": False, "speed": True}
+    assert gait_checks(rot, b) == {"deviation_distance": False, "yaw_rate": True}
+    assert gait_checks(curved, c) == {"yaw_rate_sign": True, "progress": True}
+    block = success_block([(fwd, a), (rot, b), (curved, c)])
+    assert block["failed_gaits"] == [1, 5] and not block["passed"] and not block["repertoire_complete"]
+
+
+def _ms(v):
+    return None if v is None else {"mean": v, "std": 0.0}
+
+
+def _entry(angle=None, dist=None, speed=0.0, yaw=0.0, progress=None):
+    return {"deviation_angle_deg": _ms(angle), "deviation_distance_m": _ms(dist), "speed_mps": _ms(speed),
+            "yaw_rate_rps": _ms(yaw), "progress_m": _ms(progress)}
+
+
+@pytest.mark.parametrize(("gait", "entry", "ok"), [
+    (2, _entry(angle=10.0, speed=0.02), True),
+    (2, _entry(angle=10.5, speed=0.05), False),
+    (3, _entry(angle=1.0, speed=0.019), False),
+    (5, _entry(dist=0.25, yaw=-0.05), True),
+    (5, _entry(dist=0.1, yaw=0.2), False),  # clockwise gait turning counterclockwise
+    (6, _entry(dist=0.1, yaw=0.04), False),
+    (6, _entry(dist=0.26, yaw=0.3), False),
+    (9, _entry(yaw=-0.01, progress=0.1), True),
+    (9, _entry(yaw=0.01, progress=0.1), False),
+    (10, _entry(yaw=0.01, progress=-0.1), False),
+])
+def test_success_bar_thresholds(gait, entry, ok):
+    assert all(gait_checks(Command.from_gait(gait), entry).values()) is ok
+
+
+def test_stop_is_not_judged_and_complete_repertoire_is_reported():
+    assert gait_checks(Command.custom(None, 0), _entry(dist=0.0)) is None
+    results = [(Command.from_gait(n), _entry(angle=1.0, dist=0.1, speed=0.1, yaw=-0.1 if n in (5, 7, 9) else
+                                             0.1, progress=0.1)) for n in range(1, 23)]
+    block = success_block(results)
+    assert block["repertoire_complete"] and block["passed"] and block["meets_bar"]

@@ -1,0 +1,31 @@
+"""The shipped policy, policies/default/, walks the way the repertoire says.
+
+Deliberately not skipped when the directory is missing: a checkout without the shipped policy
+is broken (README's main command and the nodes use it), so this test fails and says why.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from salamander.policy_io import METADATA_FILE, load_policy
+from salamander_train import metrics
+from salamander_train.rollout import Command, rollout
+
+SHIPPED = Path(__file__).resolve().parents[2] / "policies" / "default"
+
+
+@pytest.mark.shipped_policy
+def test_shipped_policy_follows_forward_backward_and_clockwise():
+    assert (SHIPPED / METADATA_FILE).is_file(), (
+        f"{SHIPPED} holds no exported policy ({METADATA_FILE}): commit the shipped policy "
+        "(python -m salamander_train export --checkpoint ... --out policies/default)")
+    policy = load_policy(SHIPPED)
+    rec = rollout(policy, [Command.from_gait(n) for n in (1, 2, 5)], episodes=2, duration=20.0, seed=0)
+    (_, fwd), (_, back), (_, cw) = rec.groups()
+    disp = metrics.net_displacement(rec.pose)
+    assert np.all(disp[fwd, 0] > 0.1), f"gait 1 should move forward: dx = {disp[fwd, 0]}"
+    assert np.all(disp[back, 0] < -0.1), f"gait 2 should move backward: dx = {disp[back, 0]}"
+    yaw = metrics.net_yaw_change(rec.pose)
+    assert np.all(yaw[cw] < 0.0), f"gait 5 should turn clockwise: yaw change = {yaw[cw]}"

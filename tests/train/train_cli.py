@@ -1,0 +1,13 @@
+"""Run the offline CLI in a subprocess, as a user would (not a test module)."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def cli(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+    """`python -m salamander_train ARGS` in a subprocess, from the repository root."""
+    return subprocess.run([sys.executable, "-m", "salamander_train", *args], cwd=REPO,
+                          capture_output=True, text=True, timeout=timeout)
