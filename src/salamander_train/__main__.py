@@ -1,4 +1,4 @@
-"""Command line of the offline tool: train, eval, plot, export, bench, model."""
+"""Command line of the offline tool: train, eval, plot, export, bench, model, experiment."""
 
 import argparse
 import os
@@ -48,7 +48,7 @@ def _model(args: argparse.Namespace) -> None:
         mujoco.viewer.launch(mujoco.MjModel.from_xml_path(str(scene)))
 
 
-SUBCOMMAND_MODULES = ("evaluate", "plots", "export", "bench")
+SUBCOMMAND_MODULES = ("evaluate", "plots", "export", "bench", "experiments")
 """Modules that each register one sub-command through add_parser(subparsers)."""
 
 

@@ -124,16 +124,16 @@ def success_lines(block: dict) -> str:
             + "\n".join(f"  {k}: {v}" for k, v in block["criteria"].items()))
 
 
-def _rounded(x):
+def rounded(x):
     """Floats to 6 decimals for a readable JSON; exact enough for metres, degrees and rewards."""
     if isinstance(x, float):
         return round(x, 6) if math.isfinite(x) else None
     if isinstance(x, dict):
-        return {k: _rounded(v) for k, v in x.items()}
+        return {k: rounded(v) for k, v in x.items()}
     if isinstance(x, list):
-        return [_rounded(v) for v in x]
+        return [rounded(v) for v in x]
     if isinstance(x, np.bool_ | np.integer | np.floating):
-        return _rounded(x.item())
+        return rounded(x.item())
     return x
 
 
@@ -148,7 +148,7 @@ def run(args: argparse.Namespace) -> None:
         doc = evaluate(args.checkpoint, commands, args.episodes, args.duration, args.seed, progress=True)
     wall = time.perf_counter() - t0
     doc["wall_clock_s"] = round(wall, 1)
-    doc = _rounded(doc)
+    doc = rounded(doc)
     print(markdown(doc))
     print()
     print(success_lines(doc["success"]))

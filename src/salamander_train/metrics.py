@@ -68,3 +68,15 @@ def mean_std(values: np.ndarray) -> dict[str, float]:
     """{"mean", "std"} over episodes (population std, as the paper's mean +- std over rollouts)."""
     v = np.asarray(values, dtype=float)
     return {"mean": float(v.mean()), "std": float(v.std())}
+
+
+def circular_span(phase: np.ndarray) -> np.ndarray:
+    """Smallest arc [rad] holding every sample of each phase; phase (T, K) -> (K,).
+
+    The paper judges coverage by the range a leg phase sweeps (Fig. "cov": about 2 pi with the
+    coverage reward, under 0.5 pi without). On a circle that range is 2 pi minus the widest gap
+    between neighbouring samples, so a phase that keeps rotating spans ~2 pi however it wraps.
+    """
+    p = np.sort(np.mod(np.asarray(phase, dtype=float), 2.0 * np.pi), axis=0)
+    gaps = np.diff(p, axis=0, append=p[:1] + 2.0 * np.pi)
+    return 2.0 * np.pi - gaps.max(axis=0)

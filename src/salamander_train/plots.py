@@ -6,10 +6,13 @@
   segment, background coloured by category (paper, Fig. "phase").
 - `curves`: training reward curves from TensorBoard logs, mean +- half std over a window
   (paper, Fig. "rwd").
-matplotlib is imported inside the commands (Agg backend) so that the CLI starts fast.
+The drawing functions take recorded arrays, not policies, so that `experiment report` draws the
+same figures from committed records without rolling anything out. matplotlib is imported inside
+the functions (Agg backend) so that the CLI starts fast.
 """
 
 import argparse
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +25,9 @@ from salamander_train.cli import cli_errors, fail
 from salamander_train.evaluate import parse_gait_sequence
 from salamander_train.files import atomic_write
 from salamander_train.rollout import Command, rollout, rollout_sequence
+from salamander_train.tb_scalars import read_scalars, smooth
+
+__all__ = ["read_scalars", "smooth"]  # re-exported: the curve readers live in tb_scalars
 
 CATEGORY_CMAPS: dict[str, str] = {
     "linear": "Blues", "lateral": "Oranges", "rotational": "Greens", "curved": "Reds",
@@ -30,8 +36,12 @@ CATEGORY_CMAPS: dict[str, str] = {
 """One colour map per category, shared by the trajectory and the phase figures."""
 assert set(CATEGORY_CMAPS) == set(CATEGORIES)
 
+PART_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "k")
+"""Line colour per body part (LF, LH, RF, RH, S) where all phases share one axes."""
 
-def _pyplot():
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (no display needed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -40,109 +50,143 @@ def _pyplot():
     return plt
 
 
-def _save(fig, out: str) -> None:
+def save_figure(fig, out: str | Path) -> None:
+    """Write `fig` atomically (format from the suffix, PNG by default) and close it."""
     fmt = Path(out).suffix.lstrip(".") or "png"
     atomic_write(out, lambda tmp: fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight"))
+    pyplot().close(fig)
     print(f"wrote {out}")
 
 
-def _in_start_frame(pose: np.ndarray) -> np.ndarray:
+def in_start_frame(pose: np.ndarray) -> np.ndarray:
     """(T+1, 3) poses relative to the first one: start at the origin facing +x."""
     return pose_change(np.broadcast_to(pose[0], pose.shape), pose)
 
 
-def plot_trajectories(args: argparse.Namespace) -> None:
-    plt = _pyplot()
+def draw_trajectory(ax, path: np.ndarray, cmap, every: int, length: float, label: str) -> None:
+    """One path (T+1, 3) in its start frame: line fading light -> dark, yaw arrows every `every`."""
     from matplotlib.collections import LineCollection
 
+    shade = np.linspace(0.3, 1.0, len(path))
+    seg = np.stack([path[:-1, :2], path[1:, :2]], axis=1)
+    ax.add_collection(LineCollection(seg, colors=cmap(shade[1:]), linewidths=1.0))
+    k = np.arange(0, len(path), every)
+    ax.quiver(path[k, 0], path[k, 1], np.cos(path[k, 2]), np.sin(path[k, 2]), color=cmap(shade[k]),
+              angles="xy", scale_units="xy", scale=1.0 / length, width=0.006)
+    ax.annotate(label, path[-1, :2], textcoords="offset points", xytext=(4, 4), fontsize=9,
+                color=cmap(1.0))
+
+
+def draw_trajectories(ax, paths: Sequence[tuple[int, np.ndarray]], cmap, every: int) -> None:
+    """Several (gait number, start-frame path) on one axes, arrows scaled to the common extent."""
+    extent = max(0.2, max(np.ptp(p[:, :2], axis=0).max() for _, p in paths))
+    for number, path in paths:
+        draw_trajectory(ax, path, cmap, every, 0.06 * extent, str(number))
+    ax.plot(0.0, 0.0, "k+", ms=8)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.autoscale_view()
+    ax.set_xlabel("x [m] (initial body frame)")
+    ax.set_ylabel("y [m]")
+    ax.grid(alpha=0.3)
+
+
+def trajectories_figure(gaits: Sequence[int], pose: np.ndarray, dt: float, arrow_every: float):
+    """The seven-category figure from poses (N, T+1, 3) of repertoire gaits `gaits` (one each)."""
+    plt = pyplot()
+    every = max(1, round(arrow_every / dt))
+    fig, axes = plt.subplots(2, 4, figsize=(16, 8))
+    for ax, category in zip(axes.flat, CATEGORIES, strict=False):
+        members = [(int(n), in_start_frame(p)) for n, p in zip(gaits, pose, strict=True)
+                   if GAITS[int(n) - 1].category == category]
+        if members:
+            draw_trajectories(ax, members, plt.get_cmap(CATEGORY_CMAPS[category]), every)
+        ax.set_title(category.replace("_", " "))
+    for ax in axes.flat[len(CATEGORIES):]:
+        ax.axis("off")
+    duration = (pose.shape[1] - 1) * dt
+    fig.suptitle(f"Trajectories, {duration:g} s per gait, arrows every {every * dt:g} s: body yaw")
+    fig.tight_layout()
+    return fig
+
+
+def plot_trajectories(args: argparse.Namespace) -> None:
     with cli_errors():
         policy = load_any(args.checkpoint)
     rec = rollout(policy, [Command.from_gait(g.number) for g in GAITS], 1, args.duration, args.seed)
-    every = max(1, round(args.arrow_every / rec.dt))
-    fig, axes = plt.subplots(2, 4, figsize=(16, 8))
-    for ax, category in zip(axes.flat, CATEGORIES, strict=False):
-        cmap = plt.get_cmap(CATEGORY_CMAPS[category])
-        members = [(c, s) for c, s in rec.groups() if c.category == category]
-        paths = [_in_start_frame(rec.pose[s][0]) for _, s in members]
-        extent = max(0.2, max(np.ptp(p[:, :2], axis=0).max() for p in paths))
-        length = 0.06 * extent
-        for (command, _), path in zip(members, paths, strict=True):
-            shade = np.linspace(0.3, 1.0, len(path))
-            seg = np.stack([path[:-1, :2], path[1:, :2]], axis=1)
-            ax.add_collection(LineCollection(seg, colors=cmap(shade[1:]), linewidths=1.0))
-            k = np.arange(0, len(path), every)
-            ax.quiver(path[k, 0], path[k, 1], np.cos(path[k, 2]), np.sin(path[k, 2]), color=cmap(shade[k]),
-                      angles="xy", scale_units="xy", scale=1.0 / length, width=0.006)
-            ax.annotate(str(command.gait), path[-1, :2], textcoords="offset points", xytext=(4, 4),
-                        fontsize=9, color=cmap(1.0))
-        ax.plot(0.0, 0.0, "k+", ms=8)
-        ax.set_title(category.replace("_", " "))
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.autoscale_view()
-        ax.set_xlabel("x [m] (initial body frame)")
-        ax.set_ylabel("y [m]")
-        ax.grid(alpha=0.3)
-    for ax in axes.flat[len(CATEGORIES):]:
-        ax.axis("off")
-    fig.suptitle(f"Trajectories, {rec.duration:g} s per gait, arrows every {every * rec.dt:g} s: body yaw")
-    fig.tight_layout()
-    _save(fig, args.out)
+    fig = trajectories_figure([c.gait for c in rec.commands], rec.pose, rec.dt, args.arrow_every)
+    save_figure(fig, args.out)
 
 
-def _wrap_breaks(t: np.ndarray, phase: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def wrap_breaks(t: np.ndarray, phase: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Insert NaN where the phase wraps at 2 pi, so the line does not jump across the plot."""
     jumps = np.flatnonzero(np.abs(np.diff(phase)) > np.pi) + 1
     return np.insert(t, jumps, np.nan), np.insert(phase, jumps, np.nan)
 
 
+def phase_axis(ax) -> None:
+    """Phase axis: 0 to 2 pi, ticks at 0, pi and 2 pi."""
+    ax.set_ylim(0, 2 * np.pi)
+    ax.set_yticks([0, np.pi, 2 * np.pi], ["0", "π", "2π"])
+
+
+def draw_phase_lines(ax, t: np.ndarray, phase: np.ndarray, legend: bool = False) -> None:
+    """All five phases (T+1, 5) on one axes, one colour per body part (Fig. "symm", "cov")."""
+    for i, part in enumerate(BODY_PARTS):
+        ax.plot(*wrap_breaks(t, phase[:, i]), color=PART_COLOURS[i], lw=1.0, label=part)
+    phase_axis(ax)
+    if legend:
+        ax.legend(fontsize=7, ncol=5, loc="upper center", bbox_to_anchor=(0.5, 1.25))
+
+
+def phase_sequence_figure(phase: np.ndarray, dt: float, sequence: Sequence[int]):
+    """Phases (T+1, 5) of one robot whose command switched every T/len(sequence) steps."""
+    plt = pyplot()
+    commands = [Command.from_gait(int(n)) for n in sequence]
+    steps = phase.shape[0] - 1
+    t = np.arange(steps + 1) * dt
+    per = steps // len(commands)
+    fig, axes = plt.subplots(len(BODY_PARTS), 1, figsize=(12, 9), sharex=True)
+    for i, (ax, part) in enumerate(zip(axes, BODY_PARTS, strict=True)):
+        for k, command in enumerate(commands):
+            colour = plt.get_cmap(CATEGORY_CMAPS[command.category])(0.25)
+            ax.axvspan(k * per * dt, (k + 1) * per * dt, color=colour, lw=0)
+            if i == 0:
+                ax.text((k + 0.5) * per * dt, 2 * np.pi * 1.05, f"{command.gait} {command.name}",
+                        ha="center", va="bottom", fontsize=8)
+        ax.plot(*wrap_breaks(t, phase[:, i]), color="k", lw=1.2)
+        phase_axis(ax)
+        ax.set_ylabel(f"φ {part}")
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(f"Phase evolution, command switched every {per * dt:g} s without reset", y=1.0)
+    fig.tight_layout()
+    return fig
+
+
 def plot_phases(args: argparse.Namespace) -> None:
-    plt = _pyplot()
     sequence = [Command.from_gait(n) for n in args.sequence]
     with cli_errors():
         policy = load_any(args.checkpoint)
     if policy.action_space != "phase":
         fail(f"{args.checkpoint}: a {policy.action_space}-space policy has no phases to plot")
     rec = rollout_sequence(policy, sequence, args.segment, args.seed)
-    t = np.arange(rec.steps + 1) * rec.dt
-    per = rec.steps // len(sequence)
-    fig, axes = plt.subplots(len(BODY_PARTS), 1, figsize=(12, 9), sharex=True)
-    for i, (ax, part) in enumerate(zip(axes, BODY_PARTS, strict=True)):
-        for k, command in enumerate(sequence):
-            colour = plt.get_cmap(CATEGORY_CMAPS[command.category])(0.25)
-            ax.axvspan(k * per * rec.dt, (k + 1) * per * rec.dt, color=colour, lw=0)
-            if i == 0:
-                ax.text((k + 0.5) * per * rec.dt, 2 * np.pi * 1.05, f"{command.gait} {command.name}",
-                        ha="center", va="bottom", fontsize=8)
-        ax.plot(*_wrap_breaks(t, rec.phase[0, :, i]), color="k", lw=1.2)
-        ax.set_ylim(0, 2 * np.pi)
-        ax.set_yticks([0, np.pi, 2 * np.pi], ["0", "π", "2π"])
-        ax.set_ylabel(f"φ {part}")
-    axes[-1].set_xlabel("time [s]")
-    fig.suptitle(f"Phase evolution, command switched every {per * rec.dt:g} s without reset", y=1.0)
-    fig.tight_layout()
-    _save(fig, args.out)
+    save_figure(phase_sequence_figure(rec.phase[0], rec.dt, args.sequence), args.out)
 
 
-def read_scalars(run_dir: Path, tag: str) -> tuple[np.ndarray, np.ndarray] | None:
-    """(iterations, values) of one TensorBoard scalar in `run_dir`, or None if it was not logged."""
-    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
-
-    acc = EventAccumulator(str(run_dir), size_guidance={"scalars": 0})
-    acc.Reload()
-    if tag not in acc.Tags().get("scalars", []):
-        return None
-    events = acc.Scalars(tag)
-    return np.array([e.step for e in events]), np.array([e.value for e in events])
+Curve = tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+"""(label, x, mean, lower, upper) of one smoothed training curve."""
 
 
-def smooth(values: np.ndarray, window: int) -> tuple[np.ndarray, np.ndarray]:
-    """Trailing-window mean and std: entry i summarises values[max(0, i - window + 1) : i + 1]."""
-    v = np.asarray(values, dtype=float)
-    mean, std = np.empty_like(v), np.empty_like(v)
-    for i in range(len(v)):
-        w = v[max(0, i - window + 1): i + 1]
-        mean[i], std[i] = w.mean(), w.std()
-    return mean, std
+def draw_curves(ax, curves: Sequence[Curve], title: str, xlabel: str) -> None:
+    """Smoothed curves with their shaded band on one axes."""
+    for label, x, mean, lower, upper in curves:
+        (line,) = ax.plot(x, mean, label=label, lw=1.5)
+        ax.fill_between(x, lower, upper, color=line.get_color(), alpha=0.25)
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("reward")
+    ax.grid(alpha=0.3)
+    if curves:
+        ax.legend()
 
 
 CURVE_TAGS = (("Train/mean_reward", "mean episode reward"),
@@ -150,7 +194,7 @@ CURVE_TAGS = (("Train/mean_reward", "mean episode reward"),
 
 
 def plot_curves(args: argparse.Namespace) -> None:
-    plt = _pyplot()
+    plt = pyplot()
     runs = [Path(d) for d in args.run_dir]
     labels = args.label or [r.name for r in runs]
     if len(labels) != len(runs):
@@ -165,20 +209,15 @@ def plot_curves(args: argparse.Namespace) -> None:
     panels = [(tag, title) for tag, title in CURVE_TAGS if any(d is not None for d in data[tag])]
     fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 4.5), squeeze=False)
     for ax, (tag, title) in zip(axes[0], panels, strict=True):
+        curves = []
         for label, d in zip(labels, data[tag], strict=True):
-            if d is None:
-                continue
-            mean, std = smooth(d[1], args.window)
-            (line,) = ax.plot(d[0], mean, label=label, lw=1.5)
-            ax.fill_between(d[0], mean - std / 2, mean + std / 2, color=line.get_color(), alpha=0.25)
-        ax.set_title(f"{tag}: {title}")
-        ax.set_xlabel("iteration")
-        ax.set_ylabel("reward")
-        ax.grid(alpha=0.3)
-        ax.legend()
+            if d is not None:
+                mean, std = smooth(d[1], args.window)
+                curves.append((label, d[0], mean, mean - std / 2, mean + std / 2))
+        draw_curves(ax, curves, f"{tag}: {title}", "iteration")
     fig.suptitle(f"Training reward, mean ± half std over {args.window} iterations")
     fig.tight_layout()
-    _save(fig, args.out)
+    save_figure(fig, args.out)
 
 
 def add_parser(sub) -> None:

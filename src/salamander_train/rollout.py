@@ -85,6 +85,7 @@ class Rollouts:
     omega: np.ndarray | None  # (N, T, 5) applied phase velocities [rad/s]
     reward: np.ndarray  # (N, T) the env's reward of each step
     command: np.ndarray  # (N, T, 3) command vector in force during each step
+    obs: np.ndarray | None = None  # (N, T, obs_dim) float32 policy input at each step
 
     @property
     def steps(self) -> int:
@@ -127,6 +128,7 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
     omega = np.empty((n, steps, env.num_actions)) if phased else None
     reward = np.empty((n, steps))
     command = np.empty((n, steps, 3))
+    observed = np.empty((n, steps, env.controller.obs_dim), dtype=np.float32)
     try:
         _set_commands(env, commands)
         pose[:, 0] = body_pose_from_girdles(env.sim.front, env.sim.hind)
@@ -138,6 +140,7 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
             if t in switches:
                 _set_commands(env, switches[t])
             obs = env.get_observations()["policy"].numpy()
+            observed[:, t] = obs
             command[:, t] = env.controller.command
             _, rew, _, _ = env.step(torch.as_tensor(policy(obs), dtype=torch.float32))
             pose[:, t + 1] = body_pose_from_girdles(env.sim.front, env.sim.hind)
@@ -147,7 +150,8 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
                 omega[:, t] = env.controller.omega
     finally:
         env.close()
-    return Rollouts(list(commands), episodes, env.controller.dt, pose, phase, omega, reward, command)
+    return Rollouts(list(commands), episodes, env.controller.dt, pose, phase, omega, reward, command,
+                    observed)
 
 
 def rollout(policy: Policy, commands: Sequence[CommandLike], episodes: int, duration: float,

@@ -1,0 +1,252 @@
+"""`experiment record`: one trained run -> a small committable record of everything the report needs.
+
+The report must be regenerable without training or simulating, so every rollout it draws or
+tabulates happens here, once, with the seeds written down: the paper's two evaluation protocols
+through `evaluate` (cumulative reward: 3 x 25 s per gait; deviation: 10 x 100 s per gait), one
+rollout per gait and the 1->4->2->3->5->6 switching sequence for the figures through `rollout`,
+and the equivariance error over the states of those rollouts. The record is written into a
+temporary sibling and renamed into place, so a failure leaves no half record behind.
+"""
+
+import dataclasses
+import json
+import shutil
+import subprocess
+import time
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from salamander.gaits import GAITS
+from salamander.policy_io import load_checkpoint
+from salamander.reward import TERMS
+from salamander_train import experiment_data as layout
+from salamander_train import paper_values as pv
+from salamander_train.checkpoint import export_checkpoint, load_any
+from salamander_train.equivariance import equivariance_error, representations
+from salamander_train.evaluate import evaluate, rounded
+from salamander_train.presets import PRESET_DIR, load_preset
+from salamander_train.rollout import Command, Rollouts, rollout, rollout_sequence
+from salamander_train.tb_scalars import Series, read_all_scalars
+from salamander_train.train import latest_checkpoint
+
+
+@dataclasses.dataclass(frozen=True)
+class Protocol:
+    """Rollout settings of a record; the defaults are the paper's protocols."""
+
+    episodes_reward: int = pv.PAPER_REWARD_EPISODES
+    duration_reward: float = pv.PAPER_REWARD_DURATION_S
+    episodes_dev: int = pv.PAPER_DEVIATION_EPISODES
+    duration_dev: float = pv.PAPER_DEVIATION_DURATION_S
+    duration_figures: float = 30.0  # one rollout per gait (Figs. "traj", "symm", "cov")
+    segment: float = pv.PAPER_TRANSITION_SEGMENT_S  # per command of the sequence (Fig. "phase")
+    seed: int = 0  # seeds the initial phases of every rollout
+
+
+CURVE_TAGS = ("Train/mean_reward", "Episode/total", "Episode/no_coverage",
+              *(f"Episode/{t}" for t in (*TERMS, "smoothness")), "Perf/collection_time", "Perf/learning_time")
+"""curves.csv columns after iteration, env_steps and wall_time, in this order (those logged)."""
+
+
+def _column_rank(tag: str) -> tuple[int, str]:
+    return (CURVE_TAGS.index(tag) if tag in CURVE_TAGS else len(CURVE_TAGS), tag)
+
+
+def method_mismatch(method: str, train_cfg: dict) -> dict[str, tuple[object, object]]:
+    """{setting: (required, found)} where the run's config contradicts the method."""
+    found = {"action_space": train_cfg["env"]["action_space"],
+             "coverage_reward": train_cfg["env"]["coverage_reward"],
+             "augmentation": train_cfg["augmentation"]}
+    return {k: (want, found[k]) for k, want in layout.METHOD_FLAGS[method].items() if found[k] != want}
+
+
+def infer_preset(train_cfg: dict) -> tuple[str, dict]:
+    """(preset name, overrides) whose network and PPO settings the run used; ('custom', {}) if none.
+
+    config.yaml stores the resolved settings, not the preset's name; network and PPO cannot be
+    changed from the CLI, so they identify the preset, and what differs elsewhere is listed.
+    """
+    for path in sorted(PRESET_DIR.glob("*.yaml")):
+        preset = dataclasses.asdict(load_preset(str(path)))
+        if all(preset[k] == train_cfg[k] for k in ("network", "ppo")):
+            overrides = {f"{part}.{k}": v for part in ("env", "runner")
+                         for k, v in train_cfg[part].items()
+                         if k in preset[part] and preset[part][k] != v
+                         and k not in ("action_space", "coverage_reward")}
+            return path.stem, overrides
+    return "custom", {}
+
+
+def curve_columns(scalars: dict[str, Series], last_iteration: int, steps_per_iteration: int
+                  ) -> dict[str, np.ndarray]:
+    """Iteration-indexed columns up to the recorded checkpoint (later iterations are another policy)."""
+    iterations = sorted({int(s) for series in scalars.values() for s in series.steps if s <= last_iteration})
+    index = {it: i for i, it in enumerate(iterations)}
+    n = len(iterations)
+    wall = np.full(n, np.nan)
+    its = np.array(iterations, dtype=float)
+    columns: dict[str, np.ndarray] = {"iteration": its, "env_steps": (its + 1) * steps_per_iteration,
+                                      "wall_time": wall}
+    for tag in sorted(scalars, key=_column_rank):
+        col = np.full(n, np.nan)
+        for step, w, v in zip(scalars[tag].steps, scalars[tag].wall_time, scalars[tag].values, strict=True):
+            if step <= last_iteration:
+                col[index[int(step)]] = v
+                wall[index[int(step)]] = np.fmax(wall[index[int(step)]], w)
+        columns[tag] = col
+    return columns
+
+
+def _sessions(run_dir: Path) -> list[dict]:
+    path = run_dir / layout.SESSIONS
+    if not path.is_file():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def _code_commit() -> str | None:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10,
+                             cwd=Path(__file__).resolve().parent)
+        return out.stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _figure_arrays(figs: Rollouts, seq: Rollouts) -> dict[str, np.ndarray]:
+    """The figures' rollouts as compact float32 arrays (phases only for a phase policy)."""
+    arrays = {"dt": np.float32(figs.dt), "gaits": np.array([c.gait for c in figs.commands], np.int16),
+              "pose": figs.pose.astype(np.float32),
+              "sequence": np.array(layout.TRANSITION_SEQUENCE, np.int16),
+              "sequence_pose": seq.pose[0].astype(np.float32)}
+    if figs.phase is not None:
+        arrays["phase"] = figs.phase.astype(np.float32)
+        arrays["sequence_phase"] = seq.phase[0].astype(np.float32)
+    return arrays
+
+
+def _eval(policy_dir: Path, final_policy: str, episodes: int, duration: float, seed: int) -> dict:
+    t0 = time.perf_counter()
+    doc = evaluate(str(policy_dir), [Command.from_gait(g.number) for g in GAITS], episodes, duration, seed)
+    doc["checkpoint"] = final_policy
+    doc["wall_clock_s"] = round(time.perf_counter() - t0, 1)
+    return rounded(doc)
+
+
+def _write_json(path: Path, doc: dict) -> None:
+    path.write_text(json.dumps(doc, indent=2) + "\n")
+
+
+def _run_summary(run_dir: Path, ckpt: Path, train_cfg: dict, columns: dict[str, np.ndarray],
+                 sessions: list[dict]) -> dict:
+    """Budget of the checkpoint's lineage: iterations, env steps, episodes, compute wall-clock."""
+    iteration = int(load_checkpoint(ckpt)["iter"])
+    per_it = train_cfg["env"]["num_envs"] * train_cfg["runner"]["num_steps_per_env"]
+    compute = np.nansum(columns.get("Perf/collection_time", np.zeros(1))) + np.nansum(
+        columns.get("Perf/learning_time", np.zeros(1)))
+    return {"dir": str(run_dir), "checkpoint": ckpt.name, "iteration": iteration,
+            "iterations": iteration + 1, "steps_per_iteration": per_it, "env_steps": (iteration + 1) * per_it,
+            "episode_steps": train_cfg["env"]["episode_steps"],
+            "episodes": (iteration + 1) * per_it / train_cfg["env"]["episode_steps"],
+            "wall_clock_s": round(float(compute), 1),
+            "wall_clock_note": "sum of the logged per-iteration collection + learning times of the "
+                               "checkpoint's lineage",
+            "sessions": len(sessions),
+            "sessions_wall_clock_s": round(sum(s.get("wall_clock_s_this_session", 0.0) for s in sessions), 1),
+            "run_finished_at_checkpoint": bool(sessions) and sessions[-1].get("checkpoint") == ckpt.name}
+
+
+def _checked_inputs(run_dir: Path, method: str, out: Path, checkpoint: str | None, stand_in: bool,
+                    force: bool) -> tuple[Path, dict, dict]:
+    """(checkpoint path, run config, method mismatch) or RecordError before anything is written."""
+    ckpt = latest_checkpoint(run_dir)
+    if checkpoint:  # a name inside the run directory, or a path to one: curves and config are the run's
+        if Path(checkpoint).parent not in (Path("."), run_dir):
+            raise layout.RecordError(f"--checkpoint {checkpoint} is not inside --run-dir {run_dir}")
+        ckpt = run_dir / Path(checkpoint).name
+    if ckpt is None or not ckpt.is_file():
+        raise layout.RecordError(f"{run_dir}: no checkpoint {checkpoint or 'model_*.pt'}")
+    if not (run_dir / layout.CONFIG).is_file():
+        raise layout.RecordError(f"{run_dir / layout.CONFIG}: missing (not a training run directory)")
+    if out.exists() and not force:
+        raise layout.RecordError(f"{out} exists; pass --force to replace it")
+    cfg = yaml.safe_load((run_dir / layout.CONFIG).read_text())
+    mismatch = method_mismatch(method, cfg["train"])
+    if mismatch and not stand_in:
+        raise layout.RecordError(f"{run_dir} was not trained as {method}: " + ", ".join(
+            f"{k} is {got!r}, {method} needs {want!r}" for k, (want, got) in mismatch.items())
+            + " (pass --stand-in to record it anyway, marked as a stand-in)")
+    return ckpt, cfg, mismatch
+
+
+def _write_rollouts(tmp: Path, policy_dir: Path, final_policy: str, p: Protocol) -> None:
+    """Both evaluations, the figure arrays and the equivariance error, all from the exported policy."""
+    _write_json(tmp / layout.EVAL_REWARD,
+                _eval(policy_dir, final_policy, p.episodes_reward, p.duration_reward, p.seed))
+    _write_json(tmp / layout.EVAL_DEVIATION,
+                _eval(policy_dir, final_policy, p.episodes_dev, p.duration_dev, p.seed))
+    policy = load_any(policy_dir)
+    figs = rollout(policy, [g.number for g in GAITS], 1, p.duration_figures, p.seed)
+    seq = rollout_sequence(policy, list(layout.TRANSITION_SEQUENCE), p.segment, p.seed)
+    np.savez_compressed(tmp / layout.ARRAYS, **_figure_arrays(figs, seq))
+    states = np.concatenate([figs.obs.reshape(-1, figs.obs.shape[-1]), seq.obs[0]])
+    eq = equivariance_error(policy, states, representations(policy.action_space))
+    eq["source"] = ("every control step of the figure rollouts (22 gaits, one each) and of the "
+                    "transition sequence")
+    _write_json(tmp / layout.EQUIVARIANCE, rounded(eq))
+
+
+def _manifest(method: str, mismatch: dict, cfg: dict, run: dict, protocol: Protocol) -> dict:
+    t = cfg["train"]
+    preset, overrides = infer_preset(t)
+    return {
+        "format": layout.FORMAT, "version": layout.VERSION, "method": method,
+        "label": layout.METHODS[method], "stand_in": bool(mismatch),
+        "stand_in_for": {k: {"method_needs": w, "run_has": g} for k, (w, g) in mismatch.items()} or None,
+        "run": run,
+        "training": {"seed": cfg["seed"], "preset": preset, "preset_overrides": overrides,
+                     "action_space": t["env"]["action_space"], "coverage_reward": t["env"]["coverage_reward"],
+                     "augmentation": t["augmentation"], "hidden_dims": t["network"]["hidden_dims"],
+                     "notes": t.get("notes", {})},
+        "protocol": dataclasses.asdict(protocol),
+        "recorded_at": datetime.now(UTC).isoformat(timespec="seconds"),
+        "code_commit": _code_commit(),
+    }
+
+
+def record(run_dir: str | Path, method: str, out: str | Path, checkpoint: str | None = None,
+           protocol: Protocol = Protocol(), stand_in: bool = False, force: bool = False) -> Path:
+    """Write the record of `run_dir` (its latest or the named checkpoint) as `method` into `out`."""
+    run_dir, out = Path(run_dir), Path(out)
+    ckpt, cfg, mismatch = _checked_inputs(run_dir, method, out, checkpoint, stand_in, force)
+    t0 = time.perf_counter()
+    tmp = out.with_name(f".{out.name}.tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    try:
+        shutil.copy2(run_dir / layout.CONFIG, tmp / layout.CONFIG)
+        sessions = _sessions(run_dir)
+        if sessions:
+            shutil.copy2(run_dir / layout.SESSIONS, tmp / layout.SESSIONS)
+        iteration = int(load_checkpoint(ckpt)["iter"])
+        per_it = cfg["train"]["env"]["num_envs"] * cfg["train"]["runner"]["num_steps_per_env"]
+        columns = curve_columns(read_all_scalars(run_dir, CURVE_TAGS), iteration, per_it)
+        layout.write_curves(tmp / layout.CURVES, columns)
+        policy_dir = export_checkpoint(ckpt, tmp / layout.POLICY_DIR)
+        _write_rollouts(tmp, policy_dir, str(out / layout.POLICY_DIR), protocol)
+        manifest = _manifest(method, mismatch, cfg, _run_summary(run_dir, ckpt, cfg["train"], columns,
+                                                                 sessions), protocol)
+        manifest["record_wall_clock_s"] = round(time.perf_counter() - t0, 1)
+        manifest["files"] = {str(f.relative_to(tmp)): f.stat().st_size
+                             for f in sorted(tmp.rglob("*")) if f.is_file()}
+        _write_json(tmp / layout.MANIFEST, manifest)
+        if out.exists():
+            shutil.rmtree(out)
+        tmp.rename(out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out

@@ -1,0 +1,93 @@
+"""`experiment`: the paper's experiments as records and a report generated from them.
+
+- `experiment record`: a trained run -> experiments/<method>_seed<N>/ (evaluations, curves,
+  exported policy, figure arrays, equivariance); all simulation happens here.
+- `experiment report`: the records -> docs/REPORT.md and docs/figures/*.png, beside the paper's
+  numbers; no training and no rollouts, so the report regenerates in seconds from what is
+  committed.
+scripts/run_experiments.sh runs the whole protocol.
+"""
+
+import argparse
+import math
+import time
+
+from salamander_train.cli import fail
+from salamander_train.experiment_data import METHODS, RecordError
+from salamander_train.experiment_record import Protocol
+
+
+def _positive(kind):
+    def parse(text: str):
+        value = kind(text)
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+        return value
+
+    return parse
+
+
+def _record(args: argparse.Namespace) -> None:
+    import torch
+
+    from salamander.config import ConfigError
+    from salamander.policy_io import PolicyFileError
+    from salamander_train.experiment_record import record
+
+    # The policy's batches are small; MuJoCo's worker threads are where the time goes.
+    torch.set_num_threads(1)
+    protocol = Protocol(args.episodes_reward, args.duration_reward, args.episodes_dev, args.duration_dev,
+                        args.duration_figures, args.segment, args.seed)
+    t0 = time.perf_counter()
+    try:
+        out = record(args.run_dir, args.method, args.out, args.checkpoint, protocol, args.stand_in,
+                     args.force)
+    except (RecordError, PolicyFileError, ConfigError) as err:
+        fail(str(err))
+    size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
+    print(f"recorded {args.run_dir} as {args.method} in {out} ({size / 1e6:.2f} MB, "
+          f"{time.perf_counter() - t0:.0f} s)")
+
+
+def _report(args: argparse.Namespace) -> None:
+    from salamander_train.experiment_report import write_report
+
+    try:
+        out = write_report(args.experiments, args.out)
+    except RecordError as err:
+        fail(str(err))
+    print(f"wrote {out}")
+
+
+def add_parser(sub) -> None:
+    x = sub.add_parser("experiment", help="record runs for the paper's experiments; write the report")
+    actions = x.add_subparsers(dest="action", required=True)
+
+    r = actions.add_parser("record", help="evaluate a run and write its committable record")
+    r.add_argument("--run-dir", required=True, help="training run directory (config.yaml, model_*.pt)")
+    r.add_argument("--method", required=True, choices=list(METHODS))
+    r.add_argument("--out", required=True, help="record directory, e.g. experiments/ours_seed0")
+    r.add_argument("--checkpoint", default=None, help="model_K.pt inside --run-dir (default: latest)")
+    d = Protocol()
+    r.add_argument("--episodes-reward", type=_positive(int), default=d.episodes_reward,
+                   help="cumulative-reward repetitions per gait (paper: %(default)s)")
+    r.add_argument("--duration-reward", type=_positive(float), default=d.duration_reward,
+                   help="seconds per repetition (paper: %(default)s)")
+    r.add_argument("--episodes-dev", type=_positive(int), default=d.episodes_dev,
+                   help="deviation rollouts per gait (paper: %(default)s)")
+    r.add_argument("--duration-dev", type=_positive(float), default=d.duration_dev,
+                   help="seconds per deviation rollout (paper: %(default)s)")
+    r.add_argument("--duration-figures", type=_positive(float), default=d.duration_figures,
+                   help="seconds of the one-per-gait rollout behind the figures (default %(default)s)")
+    r.add_argument("--segment", type=_positive(float), default=d.segment,
+                   help="seconds per command of the 1,4,2,3,5,6 transition rollout (paper: %(default)s)")
+    r.add_argument("--seed", type=int, default=d.seed, help="seeds the initial phases of all rollouts")
+    r.add_argument("--stand-in", action="store_true",
+                   help="record a run whose config contradicts --method (marked as a stand-in)")
+    r.add_argument("--force", action="store_true", help="replace an existing record")
+    r.set_defaults(func=_record)
+
+    p = actions.add_parser("report", help="write the report from the records (no rollouts)")
+    p.add_argument("--experiments", default="experiments", help="directory holding the records")
+    p.add_argument("--out", default="docs/REPORT.md", help="Markdown file; figures go to figures/ beside it")
+    p.set_defaults(func=_report)
