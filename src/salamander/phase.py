@@ -20,4 +20,5 @@ def action_to_phase_velocity(action: np.ndarray, scale: float = OMEGA_MAX,
 def integrate_phase(phase: np.ndarray, omega: np.ndarray, dt: float) -> np.ndarray:
     """Phi <- (phi + clip(omega) * dt) mod 2 pi, the paper's phase update (signed velocities)."""
     omega = np.clip(np.asarray(omega, dtype=float), -OMEGA_MAX, OMEGA_MAX)
-    return np.mod(np.asarray(phase, dtype=float) + omega * dt, TWO_PI)
+    phase = np.mod(np.asarray(phase, dtype=float) + omega * dt, TWO_PI)
+    return np.where(phase >= TWO_PI, 0.0, phase)  # mod of a tiny negative number rounds to 2 pi

@@ -24,6 +24,8 @@ def _train(args: argparse.Namespace) -> None:
         env = dataclasses.replace(env, action_space="joint")
     if args.num_envs:
         env = dataclasses.replace(env, num_envs=args.num_envs)
+    if args.threads:
+        env = dataclasses.replace(env, threads=args.threads)
     cfg = dataclasses.replace(cfg, env=env, augmentation=cfg.augmentation and not args.no_augmentation)
     if args.steps_per_env:
         cfg = dataclasses.replace(cfg, runner=dataclasses.replace(
@@ -67,6 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--device", default="cpu", help="learner device, e.g. cuda:0")
     t.add_argument("--iterations", type=int, default=None, help="override max_iterations")
     t.add_argument("--num-envs", type=int, default=None, help="override env.num_envs")
+    t.add_argument("--threads", type=int, default=None, help="override env.threads (physics threads)")
     t.add_argument("--steps-per-env", type=int, default=None, help="override num_steps_per_env")
     t.set_defaults(func=_train)
 

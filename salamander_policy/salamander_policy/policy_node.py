@@ -1,0 +1,114 @@
+"""policy_node: gait command, body pose and phases in; phase velocities out every 0.1 s.
+
+All numbers come from the core: `parse_gait_command` validates commands, `PolicyRunner` holds
+the training PhaseController (num = 1) and decides standby / stale / reset, the loaded policy
+maps observations to raw actions. The timer runs on the node clock, i.e. on /clock when
+use_sim_time is set (config/sim.yaml), so the 0.1 s period is sim time like in training.
+"""
+
+import sys
+
+import numpy as np
+import rclpy
+import torch
+from geometry_msgs.msg import PoseStamped
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from salamander.command import parse_gait_command
+from salamander.constants import CTRL_DT, OBS_DIM
+from salamander.policy_io import PolicyFileError, load_policy
+from salamander.policy_runner import DEFAULT_POLICY, PolicyRunner
+from salamander.quaternion import yaw_from_quaternion
+from salamander.timing import PeriodMonitor
+from salamander_msgs.msg import GaitCommand, PhaseState, PhaseVelocity
+from salamander_policy.qos import COMMAND, STREAM
+
+
+class PolicyNode(Node):
+    """One PolicyRunner on a CTRL_DT timer."""
+
+    def __init__(self) -> None:
+        """Read parameters once, load and check the policy (PolicyFileError if unusable)."""
+        super().__init__("policy_node")
+        path = self.declare_parameter("policy", "").value or str(DEFAULT_POLICY)
+        pose_timeout = float(self.declare_parameter("pose_timeout", 0.5).value)
+        tolerance = float(self.declare_parameter("period_tolerance", 0.01).value)
+        reset = bool(self.declare_parameter("reset_stacks_on_command", True).value)
+        policy = load_policy(path)  # refuses a mismatched joint order, period, layout, ...
+        if policy.action_space != "phase":
+            raise PolicyFileError(f"{path}: action_space {policy.action_space!r}, this node needs 'phase'")
+        torch.set_num_threads(1)  # one thread: steady inference latency next to the sim
+        # The first forward pass is slow (lazy allocation): pay it now, not in the first control
+        # period, where it would block the executor long enough to age every input past the timeout.
+        policy(np.zeros((1, OBS_DIM)))
+        self.runner = PolicyRunner(policy, pose_timeout, reset)
+        self.monitor = PeriodMonitor(CTRL_DT, tolerance)
+        self.pose_stamp = None
+        self.pub = self.create_publisher(PhaseVelocity, "phase_velocity", STREAM)
+        self.create_subscription(GaitCommand, "gait_command", self.on_command, COMMAND)
+        self.create_subscription(PoseStamped, "body_pose", self.on_pose, STREAM)
+        self.create_subscription(PhaseState, "phase_state", self.on_phase, STREAM)
+        self.create_timer(CTRL_DT, self.on_timer)
+        meta = policy.metadata
+        self.get_logger().info(f"ready: policy {path} (iteration {meta.get('iteration')}), "
+                               f"waiting for a gait command")
+
+    def now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def on_command(self, msg: GaitCommand) -> None:
+        vector, reason = parse_gait_command(msg.gait, msg.translate, msg.heading, msg.turn)
+        if reason is not None:
+            kept = "none yet" if self.runner.command is None else self.runner.command.round(3).tolist()
+            self.get_logger().warning(f"gait command rejected: {reason}; keeping {kept}")
+            return
+        self.runner.set_command(vector)
+        self.get_logger().info(f"gait command: gait {msg.gait} -> command {vector.round(3).tolist()}")
+
+    def on_pose(self, msg: PoseStamped) -> None:
+        q, p = msg.pose.orientation, msg.pose.position
+        self.runner.on_pose(np.array([p.x, p.y, yaw_from_quaternion(q.x, q.y, q.z, q.w)]), self.now())
+        self.pose_stamp = msg.header.stamp
+
+    def on_phase(self, msg: PhaseState) -> None:
+        self.runner.on_phase(np.array(msg.phase), self.now())
+
+    def on_timer(self) -> None:
+        now = self.now()
+        drift = self.monitor.tick(now)
+        if drift is not None:
+            self.get_logger().warning(f"control period {drift:.4f} s, trained with {CTRL_DT} s")
+        tick = self.runner.tick(now)
+        if tick.note:
+            self.get_logger().info(tick.note)
+        if tick.omega is None:
+            return  # no valid command yet: the TG stays in STAND
+        msg = PhaseVelocity(omega=tick.omega.tolist())
+        # Stamp: the pose measurement the velocities were computed from (now when stale).
+        fresh = tick.status in ("walk", "stop") and self.pose_stamp is not None
+        msg.header.stamp = self.pose_stamp if fresh else self.get_clock().now().to_msg()
+        self.pub.publish(msg)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Spin until Ctrl-C or external shutdown; exit code 1 when the policy is refused."""
+    rclpy.init(args=args)
+    try:
+        node = PolicyNode()
+    except PolicyFileError as err:
+        rclpy.logging.get_logger("policy_node").fatal(f"refusing to start: {err}")
+        rclpy.try_shutdown()
+        return 1
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,93 @@
+"""tg_node: integrates phases on its own timer, publishes phase_state and joint_targets.
+
+Period 0.02 s by default, five steps per policy period (each integrates the elapsed node-clock
+time, see salamander.phase_generator): each 0.1 s policy output becomes a
+ramp of small target steps instead of one 10 Hz jump (which excites the PD servos), the phase
+after every full control period equals the training phase, a new phase velocity is applied
+within 0.02 s of its arrival (with a 0.1 s TG it could wait a whole period), and it matches the
+50 Hz servo loop of dynamixel_node. The mode machine, limits and ramp are the core's
+PhaseGenerator; the timer runs on the node clock (sim time under use_sim_time).
+"""
+
+import sys
+
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from salamander.constants import JOINT_NAMES, NUM_PHASES
+from salamander.phase_generator import PhaseGenerator, TgSettings
+from salamander.robot import load_robot_config, target_bounds
+from salamander.timing import PeriodMonitor
+from salamander_msgs.msg import PhaseState, PhaseVelocity
+from salamander_policy.qos import STREAM
+
+
+class TgNode(Node):
+    """One PhaseGenerator on a `period` timer."""
+
+    def __init__(self) -> None:
+        """Read parameters and config/robot.yaml's target envelope once."""
+        super().__init__("tg_node")
+        period = float(self.declare_parameter("period", 0.02).value)
+        timeout = float(self.declare_parameter("velocity_timeout", 0.3).value)
+        ramp = float(self.declare_parameter("ramp_time", 0.5).value)
+        initial = tuple(float(v) for v in self.declare_parameter("initial_phase", [0.0] * NUM_PHASES).value)
+        tolerance = float(self.declare_parameter("period_tolerance", 0.004).value)
+        robot = load_robot_config(self.declare_parameter("robot_config", "").value or None)
+        lower, upper = target_bounds(robot.targets.margin)
+        self.tg = PhaseGenerator(TgSettings(period, timeout, ramp, initial, lower, upper,
+                                            robot.targets.max_rate))
+        self.monitor = PeriodMonitor(period, tolerance, window=50)
+        self.state_pub = self.create_publisher(PhaseState, "phase_state", STREAM)
+        self.target_pub = self.create_publisher(JointState, "joint_targets", STREAM)
+        self.create_subscription(PhaseVelocity, "phase_velocity", self.on_velocity, STREAM)
+        self.create_timer(period, self.on_timer)
+        self.get_logger().info(f"ready: period {period} s, STAND until the first phase_velocity")
+
+    def now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def on_velocity(self, msg: PhaseVelocity) -> None:
+        # Freshness by receive time on this node's clock: a dead policy node stops the messages.
+        reason = self.tg.command(np.array(msg.omega), self.now())
+        if reason is not None:
+            self.get_logger().warning(f"phase_velocity rejected: {reason}", throttle_duration_sec=1.0)
+
+    def on_timer(self) -> None:
+        clock_now = self.get_clock().now()
+        now = clock_now.nanoseconds * 1e-9
+        drift = self.monitor.tick(now)
+        if drift is not None:
+            self.get_logger().warning(f"TG period {drift:.4f} s, configured {self.tg.s.period} s")
+        before = self.tg.mode
+        mode = self.tg.step(now)
+        if mode is not before:
+            self.get_logger().info(f"mode {before.name} -> {mode.name}")
+        stamp = clock_now.to_msg()  # the time the phases were integrated to
+        state = PhaseState(mode=int(mode), phase=self.tg.phase.tolist(), omega=self.tg.omega.tolist())
+        state.header.stamp = stamp
+        targets = JointState(name=list(JOINT_NAMES), position=self.tg.targets.tolist())
+        targets.header.stamp = stamp
+        self.target_pub.publish(targets)
+        self.state_pub.publish(state)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Spin until Ctrl-C or external shutdown."""
+    rclpy.init(args=args)
+    node = TgNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,113 @@
+"""sim_node: the training physics (one robot), headless, paced against the wall clock.
+
+It is the graph's clock: every tick it advances whole sim slices (SimRunner, the training
+model and config/robot.yaml) and publishes /clock, so the other nodes, with use_sim_time, run
+their 0.1 s / 0.02 s timers on sim time. Its own timer therefore runs on the steady clock, and
+real_time_factor > 1 makes the whole graph run faster than real time.
+"""
+
+import sys
+import time
+
+import rclpy
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import JointState
+
+from salamander.constants import JOINT_NAMES
+from salamander.robot import load_robot_config
+from salamander.sim_runner import RealTimePacer, SimRunner
+from salamander_msgs.msg import GirdlePositions
+
+# Newest sample only, RELIABLE so any subscriber matches (rclpy's own /clock subscription is
+# BEST_EFFORT, which a reliable publisher serves too); same profile as salamander_policy.qos.
+STREAM = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE)
+
+
+class SimNode(Node):
+    """SimRunner stepped on a steady-clock timer, publishing clock, joint states and girdles."""
+
+    def __init__(self) -> None:
+        """Read parameters once, build the settled robot, publish the initial state."""
+        super().__init__("sim_node")
+        config = load_robot_config(self.declare_parameter("robot_config", "").value or None)
+        rtf = float(self.declare_parameter("real_time_factor", 1.0).value)
+        slice_dt = float(self.declare_parameter("sim_slice", 0.01).value)
+        state_rate = float(self.declare_parameter("state_rate", 100.0).value)
+        self.runner = SimRunner(config, slice_dt)
+        self.pacer = RealTimePacer(rtf, slice_dt)
+        self.state_every = max(1, round(1.0 / (state_rate * slice_dt)))
+        self.slice_ns = round(slice_dt * 1e9)
+        self.dropped = 0
+        self.clock_pub = self.create_publisher(ClockMsg, "/clock", STREAM)  # absolute: one clock
+        self.state_pub = self.create_publisher(JointState, "joint_states", STREAM)
+        self.girdle_pub = self.create_publisher(GirdlePositions, "sim/girdle_positions", STREAM)
+        self.create_subscription(JointState, "joint_targets", self.on_targets, STREAM)
+        self.create_timer(slice_dt / rtf, self.on_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.publish_clock()
+        self.publish_state()
+        self.get_logger().info(f"ready: {config.scene} settled in the rest posture, slice {slice_dt} s, "
+                               f"real_time_factor {rtf}")
+
+    def stamp(self) -> Time:
+        ns = self.runner.slices * self.slice_ns  # integer: no float drift over long runs
+        return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+    def on_targets(self, msg: JointState) -> None:
+        reason = self.runner.set_targets(msg.name, msg.position)
+        if reason is not None:
+            self.get_logger().warning(f"joint_targets rejected: {reason}", throttle_duration_sec=1.0)
+
+    def on_timer(self) -> None:
+        due = self.pacer.due(time.monotonic())
+        for _ in range(due):
+            self.runner.step()
+            if self.runner.slices % self.state_every == 0:
+                self.publish_state()
+        if due:
+            self.publish_clock()
+        if self.pacer.dropped > self.dropped:
+            self.dropped = self.pacer.dropped
+            self.get_logger().warning(f"cannot keep up: {self.dropped} slices dropped, sim behind "
+                                      "real_time_factor", throttle_duration_sec=5.0)
+
+    def publish_clock(self) -> None:
+        self.clock_pub.publish(ClockMsg(clock=self.stamp()))
+
+    def publish_state(self) -> None:
+        stamp = self.stamp()
+        position, velocity, effort = self.runner.joint_state()
+        joints = JointState(name=list(JOINT_NAMES), position=position.tolist(),
+                            velocity=velocity.tolist(), effort=effort.tolist())
+        joints.header.stamp = stamp
+        front, hind = self.runner.girdles()
+        girdles = GirdlePositions(front=Point(x=front[0], y=front[1], z=front[2]),
+                                  hind=Point(x=hind[0], y=hind[1], z=hind[2]))
+        girdles.header.stamp = stamp
+        girdles.header.frame_id = "world"
+        self.state_pub.publish(joints)
+        self.girdle_pub.publish(girdles)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Spin until Ctrl-C or external shutdown."""
+    rclpy.init(args=args)
+    node = SimNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.runner.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

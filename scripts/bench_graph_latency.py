@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""Benchmark: latency from a body_pose message to the joint_targets message it results in.
+
+Runs the sim graph at real time with the policy walking (gait 1) and records, on the wall
+clock of this process, when each message arrives. The chain is linked exactly, not guessed:
+policy_node stamps each phase_velocity with the stamp of the body_pose it was computed from,
+and tg_node publishes phase_state and joint_targets with one stamp per tick, the phase_state
+carrying the omega that tick applied. So a sample is: body_pose (arrival) -> phase_velocity
+with that pose's stamp -> the first phase_state applying that omega -> the joint_targets of
+the same tick (arrival). It includes what waits on timers: the pose's age at the policy's
+10 Hz tick (poses come at 100 Hz) and the wait for the next 0.02 s TG tick.
+
+    scripts/bench_graph_latency.py [--duration 60] [--policy DIR]
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from run_graph import ensure_ros_environment, start_graph, stop
+
+NAMESPACE = "/salamander_bench"
+
+
+def stamp_key(stamp) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def record(duration: float, policy: str | None) -> dict[str, list]:
+    import rclpy
+    from geometry_msgs.msg import PoseStamped
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import JointState
+
+    from salamander_msgs.msg import GaitCommand, PhaseState, PhaseVelocity
+
+    overrides = {"sim_node": {"real_time_factor": 1.0}}
+    if policy:
+        overrides["policy_node"] = {"policy": str(Path(policy).resolve())}
+    procs = start_graph("sim", NAMESPACE, overrides, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    rclpy.init()
+    node = rclpy.create_node("bench_graph_latency", namespace=NAMESPACE)
+    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    rec: dict[str, list] = {"pose": [], "velocity": [], "state": [], "targets": []}
+    now = time.monotonic
+    node.create_subscription(PoseStamped, "body_pose", lambda m: rec["pose"].append(
+        (now(), stamp_key(m.header.stamp))), qos)
+    node.create_subscription(PhaseVelocity, "phase_velocity", lambda m: rec["velocity"].append(
+        (now(), stamp_key(m.header.stamp), tuple(m.omega))), qos)
+    node.create_subscription(PhaseState, "phase_state", lambda m: rec["state"].append(
+        (now(), stamp_key(m.header.stamp), tuple(m.omega))), qos)
+    node.create_subscription(JointState, "joint_targets", lambda m: rec["targets"].append(
+        (now(), stamp_key(m.header.stamp))), qos)
+    pub = node.create_publisher(GaitCommand, "gait_command", QoSProfile(depth=10))
+    try:
+        deadline = now() + 120.0
+        while pub.get_subscription_count() == 0 or not rec["pose"]:
+            rclpy.spin_once(node, timeout_sec=0.1)
+            if now() > deadline:
+                raise TimeoutError("graph did not come up")
+        end = now() + duration + 3.0
+        while now() < end:
+            pub.publish(GaitCommand(gait=1))  # idempotent; keeps walking if one was lost
+            t = now() + 0.5
+            while now() < t:
+                rclpy.spin_once(node, timeout_sec=0.05)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        stop(procs)
+    return rec
+
+
+def link(rec: dict[str, list]) -> np.ndarray:
+    """Rows (pose -> velocity, velocity -> targets, total) in ms, one per linked policy tick."""
+    pose_at = {key: t for t, key in rec["pose"]}
+    targets_at = {key: t for t, key in rec["targets"]}
+    states = rec["state"]
+    rows, previous = [], None
+    for t_vel, key, omega in rec["velocity"][5:]:  # skip the start (STAND -> WALK)
+        ambiguous = omega == previous or not any(omega)
+        previous = omega
+        if ambiguous or key not in pose_at:
+            continue
+        applied = next((s for s in states if s[0] >= t_vel - 0.05 and s[2] == omega), None)
+        if applied is None or applied[1] not in targets_at:
+            continue
+        t_pose, t_targets = pose_at[key], targets_at[applied[1]]
+        rows.append((t_vel - t_pose, t_targets - t_vel, t_targets - t_pose))
+    return 1000.0 * np.array(rows)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=60.0, help="wall seconds of walking")
+    parser.add_argument("--policy", default=None, help="policy directory (default: policies/default)")
+    parser.add_argument("--domain-id", type=int, default=143, help="ROS_DOMAIN_ID of the benchmark")
+    args = parser.parse_args()
+    os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)  # away from a lab graph on the default domain
+    ensure_ros_environment()
+    rows = link(record(args.duration, args.policy))
+    if len(rows) == 0:
+        print("bench_graph_latency: no linked samples", file=sys.stderr)
+        return 1
+    summary = {"samples": len(rows), "nproc": os.cpu_count(), "load_avg_1min": round(os.getloadavg()[0], 2)}
+    for k, name in enumerate(("pose_to_phase_velocity_ms", "phase_velocity_to_joint_targets_ms", "total_ms")):
+        summary[name] = {"median": round(float(np.median(rows[:, k])), 2),
+                         "p99": round(float(np.percentile(rows[:, k], 99)), 2),
+                         "max": round(float(rows[:, k].max()), 2)}
+        print(f"{name:38s} median {summary[name]['median']:7.2f}  p99 {summary[name]['p99']:7.2f}  "
+              f"max {summary[name]['max']:7.2f}")
+    print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

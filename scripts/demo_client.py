@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""The demo's client: drive a running graph through a gait sequence and plot what it did.
+
+Publishes each gait of --gaits for --segment seconds of sim time (the graph's clock: the
+stamps of body_pose and phase_state), records body_pose and phase_state, and writes
+log.csv, trajectory.png and phases.png into --out. Used by scripts/demo.sh; works against any
+running graph (sim or hardware) in --namespace.
+"""
+
+import argparse
+import csv
+import math
+import sys
+import threading
+import time
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import rclpy
+from geometry_msgs.msg import PoseStamped
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from salamander.constants import BODY_PARTS
+from salamander.gaits import gait
+from salamander.quaternion import yaw_from_quaternion
+from salamander_msgs.msg import GaitCommand, PhaseState
+
+matplotlib.use("Agg")  # files only, no display needed
+import matplotlib.pyplot as plt  # noqa: E402 - after choosing the backend
+
+# Deeper than the graph's keep-last 1: the plots want every sample. gait_command: RELIABLE,
+# VOLATILE, depth 10, as the policy node subscribes.
+RECORD = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE)
+COMMAND = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+
+
+class Recorder:
+    """Subscriptions that append (stamp, ...) rows; spun in a background thread."""
+
+    def __init__(self, namespace: str) -> None:
+        self.node = rclpy.create_node("demo_client", namespace=namespace)
+        self.poses: list[tuple] = []
+        self.states: list[tuple] = []
+        self.node.create_subscription(PoseStamped, "body_pose", self.on_pose, RECORD)
+        self.node.create_subscription(PhaseState, "phase_state", self.on_state, RECORD)
+        self.pub = self.node.create_publisher(GaitCommand, "gait_command", COMMAND)
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.spin, daemon=True)
+        self.thread.start()
+
+    def spin(self) -> None:
+        try:
+            self.executor.spin()
+        except ExternalShutdownException:
+            pass
+
+    def on_pose(self, m: PoseStamped) -> None:
+        q = m.pose.orientation
+        t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+        self.poses.append((t, m.pose.position.x, m.pose.position.y, yaw_from_quaternion(q.x, q.y, q.z, q.w)))
+
+    def on_state(self, m: PhaseState) -> None:
+        t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+        self.states.append((t, m.mode, *m.phase, *m.omega))
+
+    def now(self) -> float:
+        return max(self.poses[-1][0] if self.poses else 0.0, self.states[-1][0] if self.states else 0.0)
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=1.0)
+        self.thread.join(timeout=2.0)
+        self.node.destroy_node()
+
+
+def wait(predicate, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"demo: no {what} after {timeout:.0f} s (is the graph running?)")
+        time.sleep(0.05)
+
+
+def write_outputs(out: Path, poses: np.ndarray, states: np.ndarray,
+                  switches: list[tuple[float, int]]) -> None:
+    """log.csv (one row per phase_state, pose interpolated), trajectory.png, phases.png."""
+    out.mkdir(parents=True, exist_ok=True)
+    t = states[:, 0]
+    yaw = np.unwrap(poses[:, 3])
+    xy = [np.interp(t, poses[:, 0], poses[:, k]) for k in (1, 2)]
+    yaw_t = np.interp(t, poses[:, 0], yaw)
+    active = np.array([max((g for s, g in switches if s <= ti), default=0) for ti in t])
+    with open(out / "log.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["t", "gait", "x", "y", "yaw", "mode", *[f"phase_{b}" for b in BODY_PARTS],
+                    *[f"omega_{b}" for b in BODY_PARTS]])
+        for k in range(len(t)):
+            w.writerow([f"{t[k]:.3f}", active[k], f"{xy[0][k]:.4f}", f"{xy[1][k]:.4f}", f"{yaw_t[k]:.4f}",
+                        int(states[k, 1]), *[f"{v:.4f}" for v in states[k, 2:12]]])
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    bounds = [s for s, _ in switches] + [t[-1]]
+    for (start, number), end in zip(switches, bounds[1:], strict=True):
+        sel = (poses[:, 0] >= start) & (poses[:, 0] <= end)
+        ax.plot(poses[sel, 1], poses[sel, 2], label=f"gait {number} ({gait(number).name})")
+        if sel.any():
+            ax.plot(poses[sel, 1][0], poses[sel, 2][0], "k.", ms=6)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title("body trajectory (world frame)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "trajectory.png", dpi=120)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(len(BODY_PARTS), 1, figsize=(9, 7), sharex=True)
+    for j, (ax, name) in enumerate(zip(axes, BODY_PARTS, strict=True)):
+        ax.plot(t - t[0], states[:, 2 + j], ".", ms=1)
+        ax.set_ylabel(name)
+        ax.set_ylim(0, 2 * math.pi)
+        for start, number in switches:
+            ax.axvline(start - t[0], color="k", lw=0.6)
+            if j == 0:
+                ax.text(start - t[0], 2 * math.pi, f" {number}", va="bottom", fontsize=8)
+    axes[-1].set_xlabel("sim time [s]")
+    fig.suptitle("phases [rad] (vertical lines: gait switches)")
+    fig.tight_layout()
+    fig.savefig(out / "phases.png", dpi=120)
+    plt.close(fig)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--namespace", default="/salamander")
+    parser.add_argument("--gaits", default="1,4,2,3,5,6")
+    parser.add_argument("--segment", type=float, default=15.0, help="sim seconds per gait")
+    parser.add_argument("--out", type=Path, default=Path("out/demo"))
+    parser.add_argument("--timeout", type=float, default=120.0, help="wall seconds to wait for the graph")
+    args = parser.parse_args()
+    gaits = [int(g) for g in args.gaits.split(",")]
+    for g in gaits:
+        gait(g)  # ValueError names the valid range
+    rclpy.init()
+    rec = Recorder(args.namespace)
+    try:
+        wait(lambda: rec.poses and rec.states, args.timeout, "body_pose / phase_state")
+        wait(lambda: rec.pub.get_subscription_count() > 0, args.timeout, "policy node (gait_command)")
+        time.sleep(0.5)  # let the match settle in both directions before the first command
+        switches = []
+        for number in gaits:
+            rec.pub.publish(GaitCommand(gait=number))
+            start = rec.now()
+            switches.append((start, number))
+            print(f"demo: gait {number} ({gait(number).name}) at sim time {start:.2f} s", flush=True)
+            stall = time.monotonic() + args.timeout
+            while rec.now() < start + args.segment:
+                if time.monotonic() > stall:
+                    raise TimeoutError("demo: sim time stopped advancing")
+                time.sleep(0.1)
+        poses, states = np.array(rec.poses), np.array(rec.states)
+    except TimeoutError as err:
+        print(err, file=sys.stderr)
+        return 1
+    finally:
+        rec.close()
+        rclpy.try_shutdown()
+    write_outputs(args.out, poses[poses[:, 0] >= switches[0][0]], states[states[:, 0] >= switches[0][0]],
+                  switches)
+    print(f"demo: wrote {args.out}/log.csv, trajectory.png, phases.png", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""Start the salamander graph as processes (the pip route: no `ros2 launch` there).
+
+The same executables and parameter files as salamander_policy/launch/{sim,hardware}.launch.py:
+
+    scripts/run_graph.py --setup sim [--namespace /salamander] [--real-time-factor 3]
+
+Ctrl-C (or SIGTERM) is forwarded to every node as SIGINT, so each shuts rclpy down cleanly;
+a node that does not stop within 5 s is killed. A node that exits on its own stops the whole
+graph (exit code: the node's, or 1), since the rest cannot walk without it.
+"""
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+INSTALL = ROOT / "install"
+VENV = ROOT / ".venv"
+NODES = {
+    "sim": [("salamander_sim", "sim_node"), ("salamander_mocap", "mocap_node"),
+            ("salamander_policy", "tg_node"), ("salamander_policy", "policy_node")],
+    "hardware": [("salamander_hw", "dynamixel_node"), ("salamander_mocap", "mocap_node"),
+                 ("salamander_policy", "tg_node"), ("salamander_policy", "policy_node")],
+}
+
+
+def ros_environment() -> dict[str, str]:
+    """os.environ plus what `source scripts/env.sh` sets, for the node processes."""
+    prefixes = sorted(p for p in INSTALL.iterdir() if (p / "share" / p.name / "package.xml").exists())
+    py = f"python{sys.version_info.major}.{sys.version_info.minor}"
+    env = dict(os.environ)
+
+    def prepend(key: str, paths: list[Path]) -> None:
+        old = [v for v in env.get(key, "").split(os.pathsep) if v]
+        env[key] = os.pathsep.join([str(p) for p in paths if str(p) not in old] + old)
+
+    prepend("PATH", [VENV / "bin"])
+    prepend("PYTHONPATH", [p / "lib" / py / "site-packages" for p in prefixes])
+    prepend("LD_LIBRARY_PATH", [p / "lib" for p in prefixes])
+    prepend("AMENT_PREFIX_PATH", [*prefixes, VENV])
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")  # Jazzy's default is SUBNET
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    return env
+
+
+def ensure_ros_environment() -> None:
+    """Re-run this script with `ros_environment()` unless the workspace is already on the paths.
+
+    The dynamic loader reads LD_LIBRARY_PATH only at process start, so a script that imports
+    salamander_msgs itself (the benchmarks, the demo client) needs it set before it starts.
+    """
+    if os.environ.get("_SALAMANDER_ROS_ENV") == "1":
+        return
+    env = ros_environment()
+    env["_SALAMANDER_ROS_ENV"] = "1"
+    os.execve(sys.executable, [sys.executable, *sys.argv], env)
+
+
+def node_command(setup: str, package: str, executable: str, namespace: str,
+                 params: dict[str, object] | None = None) -> list[str]:
+    """The node's executable with config/<setup>.yaml, the namespace and `-p` overrides."""
+    exe = INSTALL / package / "lib" / package / executable
+    if not exe.exists():
+        raise SystemExit(f"run_graph: {exe} missing: run scripts/setup.sh")
+    cmd = [str(exe), "--ros-args", "--params-file", str(ROOT / "config" / f"{setup}.yaml"),
+           "-r", f"__ns:={namespace}"]
+    for key, value in (params or {}).items():
+        cmd += ["-p", f"{key}:={value!r}" if isinstance(value, float) else f"{key}:={value}"]
+    return cmd
+
+
+def start_graph(setup: str, namespace: str, overrides: dict[str, dict] | None = None,
+                only: tuple[str, ...] | None = None, **popen: object) -> list[tuple[str, subprocess.Popen]]:
+    """Start the nodes of `setup` (or `only` those); `overrides` maps executable -> parameters."""
+    env = ros_environment()
+    procs = []
+    for package, executable in NODES[setup]:
+        if only is not None and executable not in only:
+            continue
+        cmd = node_command(setup, package, executable, namespace, (overrides or {}).get(executable))
+        # Own session: a terminal Ctrl-C reaches only this script, which forwards it once.
+        procs.append((executable, subprocess.Popen(cmd, env=env, cwd=ROOT, start_new_session=True,
+                                                   **popen)))
+    return procs
+
+
+def stop(procs: list[tuple[str, subprocess.Popen]]) -> None:
+    """SIGINT every node (newest first), SIGKILL whatever is still alive after 5 s."""
+    for _, p in reversed(procs):
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGINT)
+    deadline = time.monotonic() + 5.0
+    for name, p in procs:
+        try:
+            p.wait(max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            print(f"run_graph: {name} did not stop, killing it", file=sys.stderr)
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--setup", choices=sorted(NODES), required=True)
+    parser.add_argument("--namespace", default="/salamander")
+    parser.add_argument("--real-time-factor", type=float, default=None,
+                        help="sim only: overrides config/sim.yaml's real_time_factor")
+    parser.add_argument("--policy", default=None, help="policy directory (default: policies/default)")
+    args = parser.parse_args()
+    overrides: dict[str, dict] = {}
+    if args.real_time_factor is not None:  # a float: `-p x:=3` would make it an integer parameter
+        overrides["sim_node"] = {"real_time_factor": float(args.real_time_factor)}
+    if args.policy:
+        overrides["policy_node"] = {"policy": str(Path(args.policy).resolve())}
+    stopping = False
+
+    def on_signal(signum, frame):  # noqa: ARG001 - signal handler signature
+        nonlocal stopping
+        stopping = True
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    procs = start_graph(args.setup, args.namespace, overrides)
+    print(f"run_graph: {args.setup} graph in {args.namespace}: {', '.join(n for n, _ in procs)} "
+          "(Ctrl-C stops all)", flush=True)
+    rc = 0
+    while not stopping:
+        ended = [(n, p.returncode) for n, p in procs if p.poll() is not None]
+        if ended:
+            name, code = ended[0]
+            print(f"run_graph: {name} exited with code {code}; stopping the graph", file=sys.stderr)
+            rc = code or 1
+            break
+        time.sleep(0.2)
+    stop(procs)
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())

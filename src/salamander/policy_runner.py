@@ -1,0 +1,115 @@
+"""The policy node's loop without ROS: latest inputs in, phase velocities out, once per period.
+
+It holds the one PhaseController (num = 1) that training uses, and feeds it what the robot
+measured instead of what it predicted: before each observation the phases come from the TG's
+`phase_state` and the pose from `body_pose`, pushed with `record` exactly as the training env
+pushes them after each physics period. What training never had to handle is decided here:
+no command yet, stale inputs, a clock that jumps back, a command switch.
+"""
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from salamander.constants import NUM_PHASES
+from salamander.controller import PhaseController
+from salamander.gaits import is_stop
+
+ZERO = np.zeros(NUM_PHASES)
+DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "default"
+"""The repository's shipped policy (shared/INTERFACES.md), used unless a node is told otherwise."""
+
+
+@dataclass(frozen=True)
+class Tick:
+    """One control period's outcome; `omega` None means publish nothing (no command yet)."""
+
+    omega: np.ndarray | None
+    status: str  # "standby", "walk", "stop" or "stale"
+    note: str | None = None  # a transition worth one log line
+
+
+class PolicyRunner:
+    """Command, latest pose and phases, and the controller stacks of one robot."""
+
+    def __init__(self, policy: Callable[[np.ndarray], np.ndarray], pose_timeout: float,
+                 reset_on_command: bool = True):
+        if pose_timeout <= 0:
+            raise ValueError(f"pose_timeout must be > 0, got {pose_timeout}")
+        self.policy = policy
+        self.pose_timeout = pose_timeout
+        self.reset_on_command = reset_on_command
+        self.controller = PhaseController(1)
+        self.command: np.ndarray | None = None
+        self._pose: tuple[np.ndarray, float] | None = None
+        self._phase: tuple[np.ndarray, float] | None = None
+        self._needs_reset = True
+        self._stale = False
+        self._last_tick: float | None = None
+
+    def set_command(self, command: np.ndarray) -> None:
+        """A validated command vector; a different one starts fresh stacks (see `tick`)."""
+        command = np.asarray(command, dtype=float)
+        if self.command is None or not np.array_equal(command, self.command):
+            self._needs_reset = self._needs_reset or self.reset_on_command
+        self.command = command
+        self.controller.command[0] = command
+
+    def on_pose(self, pose: np.ndarray, now: float) -> None:
+        """Planar body pose (x, y, yaw) received at `now`."""
+        self._pose = (np.asarray(pose, dtype=float), now)
+
+    def on_phase(self, phase: np.ndarray, now: float) -> None:
+        """The TG's current phases received at `now`."""
+        self._phase = (np.asarray(phase, dtype=float), now)
+
+    def _fresh(self, sample: tuple[np.ndarray, float] | None, now: float) -> bool:
+        return sample is not None and now - sample[1] <= self.pose_timeout
+
+    @staticmethod
+    def _age(sample: tuple[np.ndarray, float] | None, now: float) -> str:
+        return "never received" if sample is None else f"{now - sample[1]:.2f} s old"
+
+    def tick(self, now: float) -> Tick:
+        """One control period at time `now`.
+
+        Fresh stacks (filled with the current pose and phases, zero pose change and coverage,
+        as at the start of a training episode) after: the first command, a command switch,
+        inputs that were stale, and a clock that jumped back (a restarted simulation: the
+        stored poses belong to another run and are dropped).
+        """
+        notes: list[str] = []
+        if self._last_tick is not None and now < self._last_tick:
+            self._pose = self._phase = None
+            self._needs_reset = True
+            notes.append(f"clock jumped back from {self._last_tick:.3f} s to {now:.3f} s: stacks reset")
+        self._last_tick = now
+        if self.command is None:
+            return Tick(None, "standby", _join(notes))
+        if not (self._fresh(self._pose, now) and self._fresh(self._phase, now)):
+            if not self._stale:
+                notes.append(f"stale inputs (body_pose {self._age(self._pose, now)}, phase_state "
+                             f"{self._age(self._phase, now)}; timeout {self.pose_timeout} s): "
+                             "publishing zero phase velocities")
+            self._stale = True
+            self._needs_reset = True
+            return Tick(ZERO.copy(), "stale", _join(notes))
+        if self._stale:
+            self._stale = False
+            notes.append("body_pose and phase_state fresh again: stacks reset, resuming")
+        pose, phase = self._pose[0], self._phase[0]
+        c = self.controller
+        if self._needs_reset:
+            c.reset(np.array([0]), phase[None], pose[None], self.command[None])
+            self._needs_reset = False
+        else:
+            c.phase[0] = phase
+            c.record(pose[None])
+        c.act(self.policy(c.observe()))
+        return Tick(c.omega[0].copy(), "stop" if is_stop(self.command) else "walk", _join(notes))
+
+
+def _join(notes: list[str]) -> str | None:
+    return "; ".join(notes) if notes else None
