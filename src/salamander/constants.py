@@ -58,3 +58,9 @@ OBS_LAYOUT: tuple[tuple[str, int], ...] = (
 
 OBS_DIM = sum(width for _, width in OBS_LAYOUT)
 ACTION_DIM = NUM_PHASES
+
+RESET_HEIGHT = 0.11
+"""Height [m] the body is dropped from at a reset (the highest stance hip height plus margin)."""
+
+SETTLE_TIME = 0.3
+"""Time [s] a reset robot settles in its start posture before the episode (or the sim node) starts."""

@@ -13,7 +13,7 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from salamander import symmetry
-from salamander.constants import CTRL_DT, EPISODE_STEPS
+from salamander.constants import CTRL_DT, EPISODE_STEPS, RESET_HEIGHT, SETTLE_TIME
 from salamander.controller import PhaseController
 from salamander.e2e import JointController
 from salamander.pose import body_pose_from_girdles
@@ -33,8 +33,8 @@ class EnvConfig:
     action_space: str = "phase"  # "phase" (ours) or "joint" (end-to-end baseline)
     coverage_reward: bool = True  # False: w_6 = 0 (ablation "w/o Cov.")
     smoothness_weight: float = 0.05  # end-to-end baseline only
-    reset_height: float = 0.11
-    settle_time: float = 0.3
+    reset_height: float = RESET_HEIGHT
+    settle_time: float = SETTLE_TIME
     reward: RewardConfig = field(default_factory=RewardConfig)
 
     def validate(self):

@@ -11,15 +11,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from salamander.constants import JOINT_NAMES
+from salamander.constants import JOINT_NAMES, RESET_HEIGHT, SETTLE_TIME
 from salamander.robot import Robot, RobotConfig
 from salamander.sim import BatchSim
 from salamander.tg import rest_posture
-
-RESET_HEIGHT = 0.11
-"""Drop height of a reset [m]; equal to EnvConfig.reset_height (a test keeps them equal)."""
-SETTLE_TIME = 0.3
-"""Settling time after a reset [s]; equal to EnvConfig.settle_time."""
 
 _INDEX = {name: i for i, name in enumerate(JOINT_NAMES)}
 

@@ -1,17 +1,10 @@
 import numpy as np
 import pytest
 
-from salamander import sim_runner
-from salamander.env import EnvConfig
 from salamander.pose import body_pose_from_girdles
 from salamander.robot import load_robot_config
 from salamander.sim_runner import RealTimePacer, SimRunner
 from salamander.tg import rest_posture
-
-
-def test_start_settings_are_the_training_envs():
-    assert sim_runner.RESET_HEIGHT == EnvConfig().reset_height
-    assert sim_runner.SETTLE_TIME == EnvConfig().settle_time
 
 
 @pytest.fixture(scope="module")

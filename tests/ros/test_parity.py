@@ -38,11 +38,11 @@ def env_rollout(policy_dir, steps: int) -> tuple[np.ndarray, np.ndarray]:
     """Poses (steps + 1, 3) and phases (steps + 1, 5) of the training env, every 0.1 s."""
     import torch
 
+    from salamander.constants import RESET_HEIGHT, SETTLE_TIME
     from salamander.env import EnvConfig, SalamanderEnv
     from salamander.gaits import COMMAND_TABLE
     from salamander.policy_io import load_policy
     from salamander.pose import body_pose_from_girdles
-    from salamander.sim_runner import RESET_HEIGHT, SETTLE_TIME
     from salamander.tg import rest_posture
 
     policy = load_policy(policy_dir)
