@@ -32,6 +32,8 @@
     # Lifecycle: false = wait for `ros2 lifecycle set <ns>/dynamixel_node configure` / `activate`
     # (apt route). The pip route has no lifecycle CLI: set true to configure and activate at
     # start (torque on, slow homing to the rest posture, then follow tg_node, which stands).
+    # Either way, ~/emergency_stop latches torque off; ~/reset (std_srvs/Trigger) homes again
+    # from the present positions and resumes, also after LIMP or FAULT, without a restart.
     autostart: false
 /**/mocap_node:
   ros__parameters:

@@ -3,7 +3,9 @@
 configure = open the port, ping every servo, read positions; activate = registers, torque on,
 slow move to the rest posture, then follow `joint_targets`; deactivate / shutdown / Ctrl-C =
 torque off. With `autostart` the node runs configure and activate itself, because the pip ROS
-route has no `ros2 lifecycle` CLI. All numbers live in DynamixelBus and SafetyMonitor.
+route has no `ros2 lifecycle` CLI; for the same reason `~/reset` (std_srvs/Trigger) leaves a
+latched ESTOP / LIMP / FAULT through the activation path (registers, torque on, homing from the
+present positions) without a restart. All numbers live in DynamixelBus and SafetyMonitor.
 """
 
 import time
@@ -18,7 +20,7 @@ from std_srvs.srv import Trigger
 
 from salamander_hw import hw_params
 from salamander_hw.dynamixel_bus import DynamixelBus, DynamixelError, ServoHealth
-from salamander_hw.safety import Mode, SafetyMonitor, order_targets
+from salamander_hw.safety import LATCHED, Mode, SafetyMonitor, order_targets
 
 HEALTH_EVERY = 5  # control cycles between two round-robin health reads (one servo each)
 
@@ -35,6 +37,7 @@ class DynamixelNode(Node):
         self.monitor = SafetyMonitor(self.settings.safety)
         self.names = [j.name for j in self.settings.bus.joints]
         self.torque_on = False
+        self.active = False  # lifecycle state is active: the only state in which reset may home
         self.present = None
         self.health: dict[int, ServoHealth] = {}
         self.cycle = 0
@@ -45,6 +48,7 @@ class DynamixelNode(Node):
         # `ros2 topic pub` and the TG node, both reliable, match.
         self.create_subscription(JointState, "joint_targets", self.on_targets, QoSProfile(depth=1))
         self.create_service(Trigger, "~/emergency_stop", self.on_emergency_stop)
+        self.create_service(Trigger, "~/reset", self.on_reset)
         self.create_timer(1.0, self.publish_diagnostics)
 
     # lifecycle ---------------------------------------------------------------------------------
@@ -66,25 +70,19 @@ class DynamixelNode(Node):
         return TransitionCallbackReturn.SUCCESS
 
     def on_activate(self, state: State) -> TransitionCallbackReturn:
-        """Registers, goals = present (no jump), torque on, Bus Watchdog, then home and follow."""
+        """Start the loop: registers, torque on, homing from the present positions, follow."""
         try:
-            self.bus.configure()
-            self.present = self.bus.read_state().position
-            self.bus.write_goal_positions(self.present)
-            self.bus.set_torque(True)
-            self.bus.arm_watchdog()
+            self.start_loop()
         except DynamixelError as exc:
             self.get_logger().error(f"activate failed: {exc}")
             self.bus.torque_off_failsafe()
             return TransitionCallbackReturn.FAILURE
-        self.torque_on = True
-        self.monitor.activate(self.present, time.monotonic())
-        self.timer = self.create_timer(1.0 / self.settings.control_rate_hz, self.control_cycle)
-        self.get_logger().info("torque on, moving to the rest posture")
+        self.active = True
         return super().on_activate(state)
 
     def on_deactivate(self, state: State) -> TransitionCallbackReturn:
         """Stop the loop and turn torque off."""
+        self.active = False
         self.stop_loop()
         self.monitor.deactivate()
         return super().on_deactivate(state)
@@ -98,8 +96,26 @@ class DynamixelNode(Node):
 
     def on_shutdown(self, state: State) -> TransitionCallbackReturn:
         """Torque off and close, from whatever state."""
+        self.active = False
         self.release()
         return TransitionCallbackReturn.SUCCESS
+
+    def start_loop(self) -> None:
+        """Registers, goals = present (no jump), torque on, Bus Watchdog, then home and follow.
+
+        Shared by lifecycle activation and `~/reset`, so a reset is exactly a re-activation.
+        `configure` also clears a Bus Watchdog that expired while the loop was stopped. Raises
+        DynamixelError before the mode machine is touched, so a failed start stays latched.
+        """
+        self.bus.configure()
+        self.present = self.bus.read_state().position
+        self.bus.write_goal_positions(self.present)
+        self.bus.set_torque(True)
+        self.bus.arm_watchdog()
+        self.torque_on = True
+        self.monitor.activate(self.present, time.monotonic())
+        self.timer = self.create_timer(1.0 / self.settings.control_rate_hz, self.control_cycle)
+        self.get_logger().info("torque on, moving to the rest posture")
 
     def stop_loop(self) -> None:
         """Cancel the control timer and turn torque off (never raises)."""
@@ -128,18 +144,51 @@ class DynamixelNode(Node):
         self.monitor.on_targets(targets, time.monotonic())
 
     def on_emergency_stop(self, request: Trigger.Request, response: Trigger.Response):
-        """Latch torque off now; only re-activation (deactivate, activate) releases it."""
+        """Latch torque off now; only `~/reset` or re-activation (deactivate, activate) releases it."""
         self.monitor.emergency_stop()
         if self.bus is not None:
             unconfirmed = self.bus.torque_off_failsafe()
             response.message = (
                 f"torque off; unconfirmed IDs {unconfirmed}"
                 if unconfirmed
-                else ("torque off on every servo; re-activate to resume")
+                else "torque off on every servo; call ~/reset (or re-activate) to resume"
             )
         self.torque_on = False
         self.get_logger().warning("emergency stop")
         response.success = True
+        return response
+
+    def on_reset(self, request: Trigger.Request, response: Trigger.Response):
+        """Leave ESTOP / LIMP / FAULT by re-homing from the present positions (= re-activation).
+
+        Refused outside the lifecycle state active (torque must not come on while the node is
+        inactive) and when nothing is latched (re-homing a walking robot would stop its gait).
+        The service runs in the executor that runs the control timer, so the bus keeps one user.
+        """
+        mode = self.monitor.mode
+        response.success = False
+        if not self.active or self.bus is None:
+            response.message = "not active: configure and activate the node first"
+        elif mode not in LATCHED:
+            response.message = f"nothing to reset: mode {mode.value}"
+        else:
+            self.stop_loop()
+            try:
+                self.start_loop()
+            except DynamixelError as exc:
+                unconfirmed = self.bus.torque_off_failsafe()
+                self.torque_on = False
+                response.message = f"reset failed, still {mode.value}: {exc}" + (
+                    f"; torque off unconfirmed by IDs {unconfirmed}" if unconfirmed else ""
+                )
+            else:
+                response.success = True
+                response.message = f"left {mode.value}: torque on, moving to the rest posture"
+        # rclpy fixes a log call site's severity on its first call: one call per severity.
+        if response.success:
+            self.get_logger().info(f"reset: {response.message}")
+        else:
+            self.get_logger().warning(f"reset: {response.message}")
         return response
 
     def control_cycle(self) -> None:

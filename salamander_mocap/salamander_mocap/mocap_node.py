@@ -39,6 +39,7 @@ class MocapNode(Node):
         self.pub = self.create_publisher(PoseStamped, "body_pose", POSE_QOS)
         self.qualisys: QualisysSource | None = None
         self.loop: asyncio.AbstractEventLoop | None = None
+        self.thread: threading.Thread | None = None
         if source == "sim":
             # Imported here: only the sim branch needs the generated message package.
             from salamander_msgs.msg import GirdlePositions
@@ -72,11 +73,14 @@ class MocapNode(Node):
         )
         self.loop = asyncio.new_event_loop()
         self.qualisys = QualisysSource(config, self.on_sample)
-        threading.Thread(target=self.loop.run_until_complete, args=(self.qualisys.run(),),
-                         daemon=True).start()  # fmt: skip
+        self.thread = threading.Thread(target=self.loop.run_until_complete, args=(self.qualisys.run(),),
+                                       daemon=True)  # fmt: skip
+        self.thread.start()
 
     def on_sample(self, sample: PoseSample) -> None:
         """Qualisys: stamped with the receive time (ROS clock), see qualisys_source."""
+        if not self.context.ok():  # Ctrl-C shut the context down; frames arrive until `stop`
+            return
         x, y, yaw = sample.pose
         self.publish(x, y, yaw, self.get_clock().now().to_msg())
 
@@ -91,9 +95,13 @@ class MocapNode(Node):
         self.pub.publish(msg)
 
     def stop(self) -> None:
-        """Stop the Qualisys client (if any) from its loop's thread."""
-        if self.qualisys is not None and self.loop is not None:
+        """Stop the Qualisys client (if any) from its loop's thread; wait for it to close.
+
+        Waiting keeps the client thread from publishing on a node that is being destroyed.
+        """
+        if self.qualisys is not None and self.loop is not None and self.thread is not None:
             self.loop.call_soon_threadsafe(self.qualisys.stop)
+            self.thread.join(timeout=2.0)
 
 
 def main(args: list[str] | None = None) -> None:

@@ -5,7 +5,8 @@
 Same executables and parameter file (config/hardware.yaml, calibrate it first) as
 `scripts/run_graph.py --setup hardware`. dynamixel_node is a lifecycle node: with
 `autostart: false` bring it up with `ros2 lifecycle set <namespace>/dynamixel_node configure`,
-then `activate` (torque on, slow homing to the rest posture).
+then `activate` (torque on, slow homing to the rest posture). After `~/emergency_stop` (or LIMP /
+FAULT), `~/reset` homes again from the present positions, the same path as re-activation.
 """
 
 from pathlib import Path

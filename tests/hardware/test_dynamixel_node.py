@@ -58,3 +58,94 @@ def test_targets_reach_goal_registers_and_stale_targets_go_limp(graph, ros_conte
         assert node_proc.wait_for("limp", 2.0)
         node.destroy_node()
         graph.stop()
+
+
+def test_reset_leaves_estop_and_limp_by_rehoming(graph, ros_context) -> None:
+    """~/reset after an e-stop and after going limp: torque on, homing, following again."""
+    import rclpy
+    from rclpy.qos import QoSProfile
+    from sensor_msgs.msg import JointState
+    from std_srvs.srv import Trigger
+
+    from salamander.tg import rest_posture
+    from salamander_hw.dynamixel_bus import rad_to_ticks
+
+    rest = [rad_to_ticks(q) for q in rest_posture()]  # hardware.yaml-like map: +1, no offset
+    with EmulatedBus() as emu:
+        proc = graph.start(
+            "salamander_hw", "dynamixel_node", namespace=NAMESPACE,
+            params=dict(port=emu.port, baud_rate=1_000_000, autostart=True,
+                        control_rate_hz=50.0, watchdog_timeout_s=0.4, fault_behaviour="limp",
+                        homing_speed=5.0, max_joint_speed=10.0),
+        )  # fmt: skip
+        assert proc.wait_for("torque on", 15.0), graph.report()
+        node = rclpy.create_node("reset_client", namespace=NAMESPACE, context=ros_context)
+        pub = node.create_publisher(JointState, "joint_targets", QoSProfile(depth=1))
+        estop = node.create_client(Trigger, "dynamixel_node/emergency_stop")
+        reset = node.create_client(Trigger, "dynamixel_node/reset")
+        assert spin_until(node, lambda: estop.service_is_ready() and reset.service_is_ready(), 10.0)
+
+        def call(client) -> Trigger.Response:
+            future = client.call_async(Trigger.Request())
+            assert spin_until(node, future.done, 10.0), graph.report()
+            return future.result()
+
+        def goal(servo_id: int) -> int:
+            with emu.lock:
+                return emu.servos[servo_id].get(116, 4, signed=True)
+
+        def follow(lf_1: float, ticks: int) -> None:
+            """Publish targets until servo 1's goal and present position get there."""
+            target = JointState(name=list(JOINT_NAMES), position=list(rest_posture()))
+            target.position[0] = lf_1
+
+            def there() -> bool:
+                pub.publish(target)
+                return goal(1) == ticks and abs(emu.servos[1].position - ticks) < 2.0
+
+            assert spin_until(node, there, 10.0), graph.report()
+
+        def homed() -> bool:
+            return all(goal(i + 1) == rest[i] for i in range(15))
+
+        def wait(predicate, timeout: float) -> bool:
+            deadline = time.monotonic() + timeout
+            while not predicate() and time.monotonic() < deadline:
+                time.sleep(0.02)
+            return predicate()
+
+        def torque(on: bool) -> bool:
+            with emu.lock:
+                return all(s.torque is on for s in emu.servos.values())
+
+        assert wait(homed, 5.0), graph.report()
+        refused = call(reset)  # nothing latched: reset must not re-home a working robot
+        assert not refused.success and "nothing to reset" in refused.message
+
+        follow(0.1, 2113)  # 2048 + 0.1 rad / (2 pi / 4096) = 2113.2
+        stopped = call(estop)
+        assert stopped.success and torque(False)
+        target = JointState(name=list(JOINT_NAMES), position=list(rest_posture()))
+        target.position[0] = -0.1
+        for _ in range(20):  # 0.5 s of targets while latched: nothing reaches the servos
+            pub.publish(target)
+            spin_until(node, lambda: False, 0.025)
+        assert goal(1) == 2113 and torque(False)
+        time.sleep(0.5)  # targets go stale; reset clears old targets anyway
+
+        answer = call(reset)
+        assert answer.success and "left estop" in answer.message, answer.message
+        assert torque(True)
+        assert wait(homed, 5.0), graph.report()  # homed from the present positions
+        follow(-0.1, 1983)  # 2048 - 65.2
+
+        # stop publishing: stale targets -> LIMP (latched), then reset again
+        assert wait(lambda: torque(False), 3.0), graph.report()
+        assert proc.wait_for("limp", 2.0)
+        answer = call(reset)
+        assert answer.success and "left limp" in answer.message, answer.message
+        assert torque(True) and wait(homed, 5.0), graph.report()
+        follow(0.1, 2113)
+        assert proc.output().count("]: torque on, moving to the rest posture") == 3  # start + 2 resets
+        node.destroy_node()
+        graph.stop()

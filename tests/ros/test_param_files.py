@@ -1,0 +1,97 @@
+"""config/{sim,hardware}.yaml name only parameters that their nodes declare, with the file's values.
+
+rclpy ignores a parameter-file key that no node declares, and a section whose node name has a
+typo matches nothing, so a misspelt `watchdog_timeout_s` would leave the default in force
+without a word. Each node of a setup is started as a process with the file (in a namespace, so
+the `/**/name` wildcards are exercised too) and asked over its parameter services, which see
+exactly what the node declared, wherever and however it declared it (mocap_node declares the
+Qualisys parameters only when source is qualisys). A value of the wrong type already makes the
+node refuse to start, which fails here as well.
+"""
+
+import importlib.util
+import math
+
+import pytest
+import yaml
+from graph_client import require_policy
+from ros_graph import WORKSPACE, RosGraph, requires_ros, spin_until
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow, requires_ros]
+
+PACKAGES = {
+    "sim_node": "salamander_sim",
+    "mocap_node": "salamander_mocap",
+    "policy_node": "salamander_policy",
+    "tg_node": "salamander_policy",
+    "dynamixel_node": "salamander_hw",
+}
+
+
+def setup_nodes(setup: str) -> set[str]:
+    """Executables scripts/run_graph.py starts for `setup` (the file's users)."""
+    spec = importlib.util.spec_from_file_location("run_graph", WORKSPACE / "scripts" / "run_graph.py")
+    run_graph = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(run_graph)
+    return {executable for _, executable in run_graph.NODES[setup]}
+
+
+def sections(path) -> dict[str, dict]:
+    """Node name -> ros__parameters of each `/**/name` section."""
+    data = yaml.safe_load(path.read_text())
+    out = {}
+    for key, body in data.items():
+        assert key.startswith("/**/"), f"{path.name}: section {key!r} is not namespace-independent"
+        out[key.removeprefix("/**/")] = body["ros__parameters"]
+    return out
+
+
+def same(a: object, b: object) -> bool:
+    if isinstance(a, list | tuple):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, float) or isinstance(b, float):
+        return math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=1e-12)
+    return a == b
+
+
+def node_parameters(node, name: str, timeout: float) -> dict[str, object]:
+    """All parameters `name` declared, with their values, over its parameter services."""
+    from rcl_interfaces.srv import GetParameters, ListParameters
+    from rclpy.parameter import parameter_value_to_python
+
+    lister = node.create_client(ListParameters, f"{name}/list_parameters")
+    getter = node.create_client(GetParameters, f"{name}/get_parameters")
+    assert spin_until(node, lambda: lister.service_is_ready() and getter.service_is_ready(), timeout), (
+        f"{name}: no parameter services"
+    )
+    future = lister.call_async(ListParameters.Request(depth=ListParameters.Request.DEPTH_RECURSIVE))
+    assert spin_until(node, future.done, 10.0)
+    names = list(future.result().result.names)
+    future = getter.call_async(GetParameters.Request(names=names))
+    assert spin_until(node, future.done, 10.0)
+    return {n: parameter_value_to_python(v) for n, v in zip(names, future.result().values, strict=True)}
+
+
+@pytest.mark.parametrize("setup", ["sim", "hardware"])
+def test_every_key_is_a_declared_parameter_and_applied(setup, tmp_path, ros_context) -> None:
+    import rclpy
+
+    require_policy()  # policy_node loads it at start
+    path = WORKSPACE / "config" / f"{setup}.yaml"
+    files = sections(path)
+    assert set(files) == setup_nodes(setup), f"{path.name}: sections {sorted(files)}"
+    namespace = f"/salamander_params_{setup}"
+    with RosGraph(tmp_path / "logs") as graph:
+        procs = {name: graph.start(PACKAGES[name], name, params_file=path, namespace=namespace)
+                 for name in files}  # fmt: skip
+        node = rclpy.create_node("param_probe", namespace=namespace, context=ros_context)
+        try:
+            for name, expected in files.items():
+                declared = node_parameters(node, name, 90.0)
+                assert procs[name].popen.poll() is None, graph.report()
+                unknown = sorted(set(expected) - set(declared))
+                assert not unknown, f"{path.name}: {name} does not declare {unknown}"
+                wrong = {k: (v, declared[k]) for k, v in expected.items() if not same(v, declared[k])}
+                assert not wrong, f"{path.name}: {name} file value vs node value {wrong}"
+        finally:
+            node.destroy_node()
