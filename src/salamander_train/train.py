@@ -4,6 +4,7 @@ import contextlib
 import dataclasses
 import json
 import re
+import signal
 import sys
 import time
 from pathlib import Path
@@ -73,6 +74,10 @@ class _Progress:
         self.bar.update(1)
 
 
+def _raise_interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
 def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
           iterations: int | None = None) -> Path:
     """Train (or continue) a run in `run_dir`; returns the final checkpoint path."""
@@ -105,14 +110,25 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         steps_per_it = cfg.env.num_envs * cfg.runner.num_steps_per_env
         progress = _Progress(runner, start, total, steps_per_it)
         t0 = time.time()
-        if remaining:
-            runner.learn(remaining, init_at_random_ep_len=checkpoint is None)
-        progress.bar.close()
+        interrupted = False
+        previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+        try:
+            if remaining:
+                runner.learn(remaining, init_at_random_ep_len=checkpoint is None)
+        except KeyboardInterrupt:  # Ctrl-C or SIGTERM: keep what was learned, --resume goes on
+            interrupted = True
+            if progress.bar.n > start:  # the bar counts completed iterations
+                runner.current_learning_iteration = progress.bar.n - 1
+                runner.save(str(run_dir / f"model_{progress.bar.n - 1}.pt"))
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+            progress.bar.close()
     log_file.close()
     elapsed = time.time() - t0
     final = latest_checkpoint(run_dir)
-    summary = {"iterations": runner.current_learning_iteration + 1,
-               "env_steps_this_session": remaining * steps_per_it,
+    done = progress.bar.n - start
+    summary = {"iterations": progress.bar.n, "interrupted": interrupted,
+               "env_steps_this_session": done * steps_per_it,
                "wall_clock_s_this_session": round(elapsed, 1), "checkpoint": final.name}
     with open(run_dir / "sessions.jsonl", "a") as f:
         f.write(json.dumps(summary) + "\n")

@@ -64,3 +64,29 @@ def test_exported_policy_matches_the_runner(runner_policy, smoke_policy, smoke_c
         want = policy(TensorDict({"policy": torch.as_tensor(obs)}, batch_size=[len(obs)])).numpy()
     np.testing.assert_allclose(load_policy(smoke_policy)(obs), want, rtol=0, atol=1e-6)
     np.testing.assert_allclose(load_any(smoke_checkpoint)(obs), want, rtol=0, atol=1e-6)
+
+
+def test_sigterm_saves_a_checkpoint_that_resume_continues(tmp_path):
+    """A killed run (SIGTERM, as a job scheduler sends) keeps its last completed iteration."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    run = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "salamander_train", "train", "--preset", "cpu", "--iterations", "500",
+           "--num-envs", "4", "--steps-per-env", "8", "--run-dir", str(run)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (run / "model_0.pt").exists() and time.time() < deadline:  # first save: iteration 0
+        time.sleep(0.2)
+    time.sleep(3.0)
+    proc.send_signal(signal.SIGTERM)
+    proc.communicate(timeout=60)
+    assert proc.returncode == 0
+    saved = sorted(int(p.stem.split("_")[1]) for p in run.glob("model_*.pt"))
+    assert saved[-1] > 0, saved
+    import json
+
+    session = json.loads((run / "sessions.jsonl").read_text().splitlines()[-1])
+    assert session["interrupted"] and session["iterations"] == saved[-1] + 1
