@@ -29,6 +29,7 @@ class PhaseController:
         self.omega = np.zeros((num, NUM_PHASES))
         self.poses = PoseStack(num, stack_length)
         self.phases = PhaseStack(num, stack_length)
+        self._coverage = np.zeros((num, NUM_LEGS))
 
     def reset(self, ids: np.ndarray, phase: np.ndarray, pose: np.ndarray,
               command: np.ndarray) -> None:
@@ -38,10 +39,11 @@ class PhaseController:
         self.command[ids] = command
         self.poses.reset(ids, pose)
         self.phases.reset(ids, phase)
+        self._coverage[ids] = 0.0  # a stack filled with one phase covers nothing
 
     def coverage(self) -> np.ndarray:
-        """Per-leg coverage (num, 4) of the phase stack."""
-        return phase_coverage(self.phases.values()[:, :, :NUM_LEGS].transpose(0, 2, 1))
+        """Per-leg coverage (num, 4) of the phase stack (computed once per `record`)."""
+        return self._coverage
 
     def observe(self) -> np.ndarray:
         return observation(self.command, self.poses.change(), self.phase, self.coverage())
@@ -60,6 +62,7 @@ class PhaseController:
         """Push the pose reached after the control period, and the phases that produced it."""
         self.poses.push(pose)
         self.phases.push(self.phase)
+        self._coverage = phase_coverage(self.phases.values()[:, :, :NUM_LEGS].transpose(0, 2, 1))
 
     def rest_targets(self) -> np.ndarray:
         """Joint targets of the current phases (the posture an episode starts in)."""

@@ -51,15 +51,23 @@ class BatchSim:
         self._ctrl[:] = ctrl
         self._run(self._step_chunk, self._chunks)
 
-    def step_raw(self) -> None:
-        """The same physics work with nothing else: the raw ceiling that `bench` compares to."""
+    def step_raw(self, ctrl: np.ndarray) -> None:
+        """The same physics work with nothing else (no girdle read-out, no controller): the raw
+        ceiling that `bench` compares the env to, replaying the env's own joint targets.
+        """
         m, n = self.model, self.n_substeps
 
         def chunk(ids):
             for i in ids:
+                self.data[i].ctrl[:] = ctrl[i]
                 mujoco.mj_step(m, self.data[i], nstep=n)
 
         self._run(chunk, self._chunks)
+
+    def copy_state_from(self, other: "BatchSim") -> None:
+        """Make every robot's MjData a copy of `other`'s (same model and number of robots)."""
+        for dst, src in zip(self.data, other.data, strict=True):
+            mujoco.mj_copyData(dst, self.model, src)
 
     def reset(self, ids: np.ndarray, joint_pos: np.ndarray, height: float, settle_steps: int,
               yaw: np.ndarray | None = None) -> None:

@@ -13,23 +13,33 @@ import numpy as np
 import torch
 
 from salamander.env import EnvConfig, SalamanderEnv
+from salamander.sim import BatchSim
 
 
 def measure(num_envs: int, threads: int, steps: int) -> dict:
+    """Env control steps/s, and the raw ceiling: the same robots replaying the env's own joint
+    targets from the same start states, so the physics (contacts, solver iterations) is equal.
+    """
     env = SalamanderEnv(EnvConfig(num_envs=num_envs, threads=threads))
+    raw = BatchSim(env.robot, num_envs, env.sim.n_substeps, threads)
     rng = np.random.default_rng(0)
     actions = torch.as_tensor(rng.normal(size=(steps, num_envs, env.num_actions)), dtype=torch.float32)
     for a in actions[:5]:
         env.step(a)
-    t0 = time.perf_counter()
-    for a in actions:
+    raw.copy_state_from(env.sim)
+    targets = []
+    sim_step = env.sim.step
+    env.sim.step = lambda ctrl: (targets.append(np.array(ctrl)), sim_step(ctrl))
+    env_time = raw_time = 0.0
+    for a in actions:  # interleaved, so a drift in machine speed hits both alike
+        t0 = time.perf_counter()
         env.step(a)
-    env_time = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        env.sim.step_raw()
-    raw_time = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        raw.step_raw(targets.pop())
+        env_time += t1 - t0
+        raw_time += time.perf_counter() - t1
     env.close()
+    raw.close()
     env_sps, raw_sps = steps * num_envs / env_time, steps * num_envs / raw_time
     return {"num_envs": num_envs, "threads": threads, "control_steps": steps * num_envs,
             "substeps_per_control_step": env.sim.n_substeps,
