@@ -1,4 +1,5 @@
-# The paper's method scaled to a 2-core CPU machine (one run meets the success bar in <= 2 h).
+# The paper's method scaled to a 2-core CPU machine: about 2 h for 2,500 updates on 2 free cores.
+# Measured (README, Results): 1,500 updates pass 12 of the 22 gaits of the success bar, not all.
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
