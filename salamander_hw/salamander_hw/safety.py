@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from salamander.constants import JOINT_NAMES
+from salamander.target_limits import limit_targets
 from salamander.tg import rest_posture
 
 
@@ -60,8 +61,10 @@ def interpolate_to(
 
 
 def rate_limit(previous: np.ndarray, target: np.ndarray, max_step: float) -> np.ndarray:
-    """`target`, moved at most `max_step` [rad] per joint away from `previous`."""
-    return previous + np.clip(target - previous, -max_step, max_step)
+    """`target`, moved at most `max_step` [rad] per joint away from `previous` (the core's envelope
+    without bounds: the bus clamps to the servo limits itself).
+    """
+    return limit_targets(target, previous, -np.inf, np.inf, max_step)
 
 
 def order_targets(
