@@ -68,10 +68,7 @@ class SalamanderEnv(VecEnv):
         self.rng = np.random.default_rng(seed)
         self.sampler = EpisodeSampler(cfg.num_envs, self.rng, gaits)
         self.gait = np.zeros(cfg.num_envs, dtype=np.int64)
-        weights = list(cfg.reward.weights)
-        if not cfg.coverage_reward or cfg.action_space == "joint":
-            weights[TERMS.index("coverage")] = 0.0
-        self.weights = weights
+        self.set_reward_weights(cfg.reward.weights)
         self.episode_length_buf = torch.zeros(cfg.num_envs, dtype=torch.long)
         self._episode_sums = {k: np.zeros(cfg.num_envs) for k in (*TERMS, "total", "no_coverage")}
         obs_matrix = (symmetry.observation_matrix if cfg.action_space == "phase"
@@ -83,6 +80,18 @@ class SalamanderEnv(VecEnv):
         self.symmetry_actions = torch.tensor(np.stack([act_matrix(g) for g in symmetry.GROUP]),
                                              dtype=torch.float32)
         self.reset_envs(np.arange(cfg.num_envs))
+
+    def set_reward_weights(self, weights: list[float]) -> None:
+        """Train on w_1..w_6 from now on (a preset's reward stage); the coverage ablation and the
+        joint-space baseline keep w_6 = 0 whatever the stage says.
+        """
+        if len(weights) != len(TERMS):
+            raise ValueError(f"reward weights need {len(TERMS)} entries ({', '.join(TERMS)}), "
+                             f"got {len(weights)}")
+        weights = [float(w) for w in weights]
+        if not self.cfg.coverage_reward or self.cfg.action_space == "joint":
+            weights[TERMS.index("coverage")] = 0.0
+        self.weights = weights
 
     def reset_envs(self, ids: np.ndarray) -> None:
         """New episodes for robots `ids`: sampled phases and command, settled rest posture."""

@@ -5,6 +5,7 @@ from pathlib import Path
 
 from salamander import config
 from salamander.env import EnvConfig
+from salamander.reward import TERMS
 
 PRESET_DIR = Path(__file__).resolve().parents[2] / "config" / "train"
 
@@ -56,6 +57,37 @@ class RunnerConfig:
 
 
 @dataclass(frozen=True)
+class TrainStage:
+    """From `from_iteration` on, train with these settings (a curriculum; unset: as before).
+
+    A preset can first learn the repertoire with the paper's settings, then sharpen it: weigh a
+    reward term more once slow drift is all that is left, or cap the exploration noise that the
+    entropy bonus has grown, so the noisy training rollouts behave like the deterministic policy.
+    With a small std the mirrored samples of data augmentation are off-policy for PPO (their
+    log-probability ratios explode), so a low-noise stage keeps the symmetry prior as rsl-rl's
+    mirror loss instead (`mirror_loss_coeff`; augmented runs only).
+    """
+
+    from_iteration: int
+    weights: list[float] | None = None  # w_1..w_6, replacing env.reward.weights
+    action_std_max: float | None = None  # cap on the Gaussian action std
+    mirror_loss_coeff: float | None = None  # symmetry by mirror loss instead of augmentation
+    reason: str = ""
+
+    def validate(self):
+        if self.from_iteration < 0:
+            yield "from_iteration", f"must be >= 0, got {self.from_iteration}"
+        if self.weights is not None and len(self.weights) != len(TERMS):
+            yield "weights", f"needs {len(TERMS)} entries ({', '.join(TERMS)})"
+        if self.weights is not None and any(w < 0 for w in self.weights):
+            yield "weights", f"must be >= 0, got {self.weights}"
+        if self.action_std_max is not None and self.action_std_max <= 0:
+            yield "action_std_max", f"must be > 0, got {self.action_std_max}"
+        if self.mirror_loss_coeff is not None and self.mirror_loss_coeff <= 0:
+            yield "mirror_loss_coeff", f"must be > 0, got {self.mirror_loss_coeff}"
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     """One preset file: environment, networks, PPO and runner settings."""
 
@@ -64,7 +96,31 @@ class TrainConfig:
     ppo: PPOConfig = field(default_factory=PPOConfig)
     runner: RunnerConfig = field(default_factory=RunnerConfig)
     augmentation: bool = True
+    stages: list[TrainStage] = field(default_factory=list)
     notes: dict[str, str] = field(default_factory=dict)
+
+    def validate(self):
+        starts = [stage.from_iteration for stage in self.stages]
+        if starts != sorted(set(starts)):
+            yield "stages", f"from_iteration must strictly increase, got {starts}"
+
+    def _begun(self, iteration: int) -> list[TrainStage]:
+        return [stage for stage in self.stages if iteration >= stage.from_iteration]
+
+    def reward_weights(self, iteration: int) -> list[float]:
+        """The w_1..w_6 that iteration `iteration` trains on: the last stage that set them, else the env's."""
+        weights = [list(s.weights) for s in self._begun(iteration) if s.weights is not None]
+        return weights[-1] if weights else list(self.env.reward.weights)
+
+    def action_std_max(self, iteration: int) -> float | None:
+        """The action-std cap in force at `iteration` (None: uncapped)."""
+        caps = [s.action_std_max for s in self._begun(iteration) if s.action_std_max is not None]
+        return caps[-1] if caps else None
+
+    def mirror_loss_coeff(self, iteration: int) -> float | None:
+        """The mirror-loss weight replacing augmentation at `iteration` (None: augmentation)."""
+        coeffs = [s.mirror_loss_coeff for s in self._begun(iteration) if s.mirror_loss_coeff is not None]
+        return coeffs[-1] if coeffs else None
 
 
 def load_preset(name_or_path: str) -> TrainConfig:

@@ -7,6 +7,7 @@ import re
 import signal
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -58,8 +59,9 @@ def _zero_output_bias(runner: OnPolicyRunner) -> None:
 class _Progress:
     """One live line: iteration, steps/s, mean episode reward, ETA (rsl-rl's own block -> log)."""
 
-    def __init__(self, runner: OnPolicyRunner, start: int, total: int, steps_per_it: int):
-        self.runner, self.steps_per_it = runner, steps_per_it
+    def __init__(self, runner: OnPolicyRunner, start: int, total: int, steps_per_it: int,
+                 next_iteration: Callable[[int], None]):
+        self.runner, self.steps_per_it, self.next_iteration = runner, steps_per_it, next_iteration
         self.bar = tqdm(total=total, initial=start, unit="it", file=sys.stderr,
                         dynamic_ncols=True, desc="train")
         self._log = runner.logger.log
@@ -72,6 +74,29 @@ class _Progress:
         sps = self.steps_per_it / max(kw["collect_time"] + kw["learn_time"], 1e-9)
         self.bar.set_postfix_str(f"steps/s {sps:,.0f} reward {mean:.2f}")
         self.bar.update(1)
+        self.next_iteration(self.bar.n)
+
+
+def _cap_action_std(runner: OnPolicyRunner, cap: float | None) -> None:
+    """Clamp the actor's Gaussian std at `cap` (None: no cap) through its own std_range.
+
+    The learnable std keeps its value; the clamp decides what is sampled and what PPO's ratio and
+    entropy see, so lifting the cap later gives the old std back.
+    """
+    dist = runner.alg.actor.distribution
+    upper = 1e6 if cap is None else float(cap)
+    dist.std_range[1] = upper
+    dist.log_std_range[1] = float(np.log(upper))
+
+
+def _set_symmetry_mode(runner: OnPolicyRunner, mirror_loss_coeff: float | None) -> None:
+    """Augmentation (None) or mirror loss with this weight; a run without symmetry stays without."""
+    symmetry = runner.alg.symmetry
+    if symmetry is None:
+        return
+    symmetry.use_data_augmentation = mirror_loss_coeff is None
+    symmetry.use_mirror_loss = mirror_loss_coeff is not None
+    symmetry.mirror_loss_coeff = 0.0 if mirror_loss_coeff is None else float(mirror_loss_coeff)
 
 
 def _raise_interrupt(signum, frame) -> None:
@@ -108,7 +133,14 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         total = iterations if iterations is not None else cfg.runner.max_iterations
         remaining = max(total - start, 0)
         steps_per_it = cfg.env.num_envs * cfg.runner.num_steps_per_env
-        progress = _Progress(runner, start, total, steps_per_it)
+
+        def next_iteration(iteration: int) -> None:
+            env.set_reward_weights(cfg.reward_weights(iteration))
+            _cap_action_std(runner, cfg.action_std_max(iteration))
+            _set_symmetry_mode(runner, cfg.mirror_loss_coeff(iteration))
+
+        next_iteration(start)
+        progress = _Progress(runner, start, total, steps_per_it, next_iteration)
         t0 = time.time()
         interrupted = False
         previous = signal.signal(signal.SIGTERM, _raise_interrupt)
