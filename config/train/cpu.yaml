@@ -1,13 +1,16 @@
-# The paper's method scaled to a 2-core CPU machine: about 2 h for 2,500 updates on 2 free cores.
-# Measured (README, Results): 1,500 updates pass 12 of the 22 gaits of the success bar, not all.
+# The paper's method scaled to a 2-core CPU machine, in stages (a curriculum, `stages` below).
+# Measured (README, Results; policies/default/training.json): the shipped policy is model_2950.pt
+# of this preset (seed 0), 21 of 22 gaits within the success bar; 8,963 s logged collection +
+# learning, of which the first 1,500 updates ran on cores shared with other trainings.
+# A fifth stage tried afterwards (w_4 = 3.0 for updates 3601-4000) did not improve the bar.
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
   network: "[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update cost (shared/notes/rsl-rl.md)"
   epochs: "5 epochs instead of 20, matching the smaller batch (rsl-rl's default)"
   learning_rate: "adaptive (KL-targeted, desired_kl 0.01) from 1e-3 instead of fixed 1e-3: a fixed 1e-3 on 16x smaller batches is unstable"
-  iterations: "max_iterations sized to the 2 h wall-clock budget instead of 100,000 episodes"
-  stages: "the paper's weights for 1,500 updates, then a heavier yaw penalty (w_4) and, from 1,800, a heavier perpendicular penalty (w_2): at 1/6 of the paper's samples the policy walks every gait but keeps a slow yaw drift (up to 0.02 rad/s on diagonals) that the 100 s deviation angle integrates; 5 s pose stacks make that drift cost little with the paper's weights"
+  iterations: "3,000 updates (9.6 M control steps; the shipped checkpoint 2,951 updates, 9.4 M) instead of 100,000 episodes (30 M steps): what 2 CPU cores give in about 3 h"
+  stages: "the paper's weights for 1,500 updates, then a heavier yaw penalty (w_4) and, from 1,800, a heavier perpendicular penalty (w_2), then a capped action std with the mirror loss: at 1/6 of the paper's samples the policy walks every gait but keeps a slow yaw drift (up to 0.02 rad/s on diagonals) that the 100 s deviation angle integrates; 5 s pose stacks make that drift cost little with the paper's weights"
 env:
   num_envs: 64
   threads: 2
@@ -32,7 +35,7 @@ ppo:
   desired_kl: 0.01
 runner:
   num_steps_per_env: 50
-  max_iterations: 4000
+  max_iterations: 3000
   save_interval: 50
 augmentation: true
 stages:
@@ -49,6 +52,3 @@ stages:
     action_std_max: 0.25
     mirror_loss_coeff: 1.0
     reason: "with the std capped, mirrored samples are off-policy (PPO surrogate loss 0.01 -> 0.14, measured): keep symmetry as rsl-rl's mirror loss and learn on-policy samples only"
-  - from_iteration: 3601
-    weights: [0.1, 0.3, 0.1, 3.0, 0.1, 0.01]
-    reason: "w_4 x30: the diagonals kept a 0.002 rad/s drift, about 10 % of their reward at w_4 = 1.0"
