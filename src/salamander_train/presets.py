@@ -104,23 +104,23 @@ class TrainConfig:
         if starts != sorted(set(starts)):
             yield "stages", f"from_iteration must strictly increase, got {starts}"
 
-    def _begun(self, iteration: int) -> list[TrainStage]:
-        return [stage for stage in self.stages if iteration >= stage.from_iteration]
+    def _latest(self, iteration: int, setting: str):
+        """`setting` of the last stage begun by `iteration` that sets it (None: no stage does)."""
+        values = [getattr(stage, setting) for stage in self.stages
+                  if iteration >= stage.from_iteration and getattr(stage, setting) is not None]
+        return values[-1] if values else None
 
     def reward_weights(self, iteration: int) -> list[float]:
-        """The w_1..w_6 that iteration `iteration` trains on: the last stage that set them, else the env's."""
-        weights = [list(s.weights) for s in self._begun(iteration) if s.weights is not None]
-        return weights[-1] if weights else list(self.env.reward.weights)
+        """The w_1..w_6 that iteration `iteration` trains on: the last stage's, else the env's."""
+        return list(self._latest(iteration, "weights") or self.env.reward.weights)
 
     def action_std_max(self, iteration: int) -> float | None:
         """The action-std cap in force at `iteration` (None: uncapped)."""
-        caps = [s.action_std_max for s in self._begun(iteration) if s.action_std_max is not None]
-        return caps[-1] if caps else None
+        return self._latest(iteration, "action_std_max")
 
     def mirror_loss_coeff(self, iteration: int) -> float | None:
         """The mirror-loss weight replacing augmentation at `iteration` (None: augmentation)."""
-        coeffs = [s.mirror_loss_coeff for s in self._begun(iteration) if s.mirror_loss_coeff is not None]
-        return coeffs[-1] if coeffs else None
+        return self._latest(iteration, "mirror_loss_coeff")
 
 
 def load_preset(name_or_path: str) -> TrainConfig:
