@@ -40,8 +40,11 @@ def _seeds_line(records: list[Record]) -> str:
     groups = analysis.by_method(records)
     seeds = "; ".join(f"{tables.label(m, groups)}: {', '.join(str(r.seed) for r in rs)}"
                       for m, rs in groups.items())
+    single = [tables.label(m, groups) for m, rs in groups.items() if len(rs) == 1]
+    caveat = (f" {', '.join(single)}: one seed each, so a difference between these methods is a single "
+              "sample, not separated from seed-to-seed variance." if single else "")
     return (f"Training seeds per method ({seeds}). Tables pool all seeds of a method; figures and "
-            "training curves show its lowest seed.")
+            f"training curves show its lowest seed.{caveat}")
 
 
 def _header(records: list[Record]) -> str:

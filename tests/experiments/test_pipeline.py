@@ -116,6 +116,7 @@ def test_equivariance_and_provenance_quote_the_records(records, report):
         g1 = eq["elements"]["g1"]
         assert f"| {eq['states']} | {eq['action_norm']:.3f} | {g1['mean']:.3f} ({100 * g1['relative']:.1f} %)" in text
     assert "| ours_seed0 | Ours | no | 0 |" in text and "| wo_cov_seed0 | w/o Cov. | yes | 0 |" in text
+    assert ": one seed each, so a difference between these methods is a single sample" in text
     assert "| stages begun (from update) |" in text and "| cpu (env.num_envs=4, runner.num_steps_per_env=8) | none |" in text
     assert "STAND-IN for w/o Aug." in text
 
