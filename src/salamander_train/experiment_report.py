@@ -16,6 +16,7 @@ from salamander_train import experiment_figures as draw
 from salamander_train import experiment_report_figs as figure_sections
 from salamander_train import experiment_tables as tables
 from salamander_train import paper_values as pv
+from salamander_train import success
 from salamander_train.experiment_data import Record, RecordError, load_records
 from salamander_train.experiment_text import (
     bullets,
@@ -107,6 +108,22 @@ def _deviations(records: list[Record]) -> dict[int, float]:
     return out
 
 
+def _motion_note(label: str, records: list[Record]) -> str:
+    """Both deviations reward a robot that does not move; say how far and how fast it did."""
+    speed = float(np.mean([analysis.metric(records, "deviation", g, "speed_mps")["mean"]
+                           for g in pv.DEVIATION_ANGLE_GAITS]))
+    turn = float(np.mean([abs(analysis.metric(records, "deviation", g, "yaw_rate_rps")["mean"])
+                          for g in pv.DEVIATION_DISTANCE_GAITS]))
+    text = (f"{label} moves at {speed:.3f} m/s on those translational gaits and turns at {turn:.3f} rad/s "
+            "on gaits 5 and 6")
+    if speed < success.MIN_SPEED_MPS and turn < success.MIN_YAW_RATE_RPS:
+        return (f"{text}, below the success bar's {success.MIN_SPEED_MPS} m/s and "
+                f"{success.MIN_YAW_RATE_RPS} rad/s: it barely moves, so its deviation angles are the "
+                "direction of a body swaying in place and its small deviation distances come from not "
+                "turning, not from turning in place.")
+    return text + "."
+
+
 def _deviation_section(groups: Groups, records: list[Record]) -> str:
     gaits = pv.DEVIATION_ANGLE_GAITS + pv.DEVIATION_DISTANCE_GAITS
     paper = {m: {g: pv.PAPER_DEVIATION[m][g][0] for g in gaits} for m in tables.DEVIATION_METHODS}
@@ -122,6 +139,7 @@ def _deviation_section(groups: Groups, records: list[Record]) -> str:
         text.append(f"{tables.label(m, groups)}: mean deviation angle {min(angles):.2f}–{max(angles):.2f}° "
                     f"over gaits {', '.join(map(str, pv.DEVIATION_ANGLE_GAITS))}; deviation distance "
                     f"{vals[5]:.2f} m (gait 5) and {vals[6]:.2f} m (gait 6).")
+        text.append(_motion_note(tables.label(m, groups), groups[m]))
     notes = protocol_notes(records, "episodes_dev", "duration_dev", pv.PAPER_DEVIATION_EPISODES,
                            pv.PAPER_DEVIATION_DURATION_S)
     shown = [r for m in tables.DEVIATION_METHODS for r in groups.get(m, [])]

@@ -107,6 +107,13 @@ def test_deviation_table_quotes_the_records(records, report):
             p, s = PAPER_DEVIATION[m][number], gaits[m][number][key]
             cells += [f"{p[0]:.2f} ± {p[1]:.2f}", f"{s['mean']:.2f} ± {s['std']:.2f}"]
         assert f"| {number} | {unit} | " + " | ".join(cells) + " |" in text
+    for m, label in (("e2e", "E2E"), ("ours", "Ours")):  # both deviations reward standing still
+        speed = np.mean([gaits[m][n]["speed_mps"]["mean"] for n in (1, 2, 3, 4, 11, 12, 13, 14)])
+        turn = np.mean([abs(gaits[m][n]["yaw_rate_rps"]["mean"]) for n in (5, 6)])
+        assert f"{label} moves at {speed:.3f} m/s on those translational gaits and turns at {turn:.3f} rad/s" in text
+        still = speed < 0.02 and turn < 0.05
+        assert (f"{label} moves at {speed:.3f} m/s on those translational gaits and turns at {turn:.3f} "
+                "rad/s on gaits 5 and 6, below the success bar's") in text or not still
 
 
 def test_equivariance_and_provenance_quote_the_records(records, report):
