@@ -166,11 +166,13 @@ def _equivariance_section(records: list[Record]) -> str:
 
 
 def _provenance_section(records: list[Record]) -> str:
-    notes: dict[str, None] = {}
+    carriers: dict[str, list[str]] = {}  # a preset's notes change with it; say whose config holds which
     for r in records:
         preset = r.manifest["training"]["preset"]
         for k, v in r.manifest["training"]["notes"].items():
-            notes.setdefault(f"`{preset}`, {k}: {v}", None)
+            carriers.setdefault(f"`{preset}`, {k}: {v}", []).append(r.path.name)
+    notes = [note if len(names) == len(records) else f"{note} ({', '.join(names)})"
+             for note, names in carriers.items()]
     commits = sorted({str(r.manifest.get("code_commit")) for r in records})
     return "\n\n".join(filter(None, [
         "## Provenance", tables.provenance_table(records),
@@ -179,7 +181,7 @@ def _provenance_section(records: list[Record]) -> str:
         "(iteration + 1) × envs × steps per env.",
         f"Code commit(s) when recorded: {', '.join(commits)}.",
         "Preset notes (why a preset deviates from the paper), from the runs' config.yaml:" if notes else "",
-        bullets(list(notes))]))
+        bullets(notes)]))
 
 
 def write_report(experiments: str | Path, out: str | Path) -> Path:

@@ -69,8 +69,25 @@ def coverage_section(groups: Groups, figs: draw.FigureDir) -> str:
     if len(legs) == 2:
         word = compare(legs["Ours"], legs["w/o Cov."], "wider", "narrower")
         text.append(f"The legs of Ours sweep a {word} range than those of w/o Cov.")
+    earned = {label: _late_mean(r, "Episode/coverage") for label, r in pairs}
+    if all(np.isfinite(v) for v in earned.values()):
+        text.append("Over all commands, the unweighted coverage term summed per training episode "
+                    f"(mean of the last {LATE_ITERATIONS} updates): "
+                    + ", ".join(f"{k} {v:.1f}" for k, v in earned.items())
+                    + "; the leg range above is the backward command alone.")
     return "\n\n".join([head, figs.link("coverage_backward.png", "phases, backward command"),
                         tables.table(["method", "LF", "LH", "RF", "RH", "S"], rows), sentences(text)])
+
+
+LATE_ITERATIONS = 50
+
+
+def _late_mean(record, tag: str) -> float:
+    """A training curve's mean over its last updates (NaN when the run did not log it)."""
+    values = record.curves.get(tag)
+    if values is None or not np.isfinite(values).any():
+        return float("nan")
+    return float(np.nanmean(values[-LATE_ITERATIONS:]))
 
 
 def _diagonal_rows(groups: Groups, method: str) -> tuple[list[list[str]], tuple[float, float, float]]:
@@ -102,6 +119,12 @@ def symmetry_section(groups: Groups, figs: draw.FigureDir) -> str:
         text.append(f"With augmentation the deviation is {compare(mo, ma, 'higher', 'lower')}, the spread "
                     f"{compare(so, sa, 'wider', 'narrower')} and the heading drift "
                     f"{compare(yo, ya, 'larger', 'smaller')} than without.")
+    for m, (mean, _, yaw) in summary.items():
+        duration = float(groups[m][0].eval_deviation["duration_s"])
+        turned = float(np.degrees(yaw * duration))
+        text.append(f"{tables.label(m, groups)}: a yaw rate of {yaw:.4f} rad/s turns the heading by "
+                    f"{turned:.1f}° over the {duration:g} s rollout; on a steady turn the net displacement "
+                    f"deviates by half of that, {turned / 2:.1f}°, against the measured {mean:.1f}°.")
     parts = ["## 6. Diagonal gaits 11–14 with and without augmentation (Fig. \"symm\")"]
     if pairs:
         draw.symmetry_figure(pairs, figs.path("symmetry_diagonal.png"))

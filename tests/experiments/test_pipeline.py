@@ -19,6 +19,10 @@ FIGURES = ("curves.png", "coverage_backward.png", "symmetry_diagonal.png", "traj
            "transitions.png")
 
 
+def _curves(records, name):
+    return read_curves(records / name / "curves.csv")
+
+
 def _doc(records, name, file):
     return json.loads((records / name / file).read_text())
 
@@ -126,6 +130,23 @@ def test_equivariance_and_provenance_quote_the_records(records, report):
     assert ": one seed each, so a difference between these methods is a single sample" in text
     assert "| stages begun (from update) |" in text and "| cpu (env.num_envs=4, runner.num_steps_per_env=8) | none |" in text
     assert "STAND-IN for w/o Aug." in text
+
+
+def test_diagonal_section_relates_heading_drift_to_the_deviation(records, report):
+    text = report.read_text()
+    doc = _doc(records, "ours_seed0", "eval_deviation.json")
+    gaits = {g["gait"]: g for g in doc["gaits"]}
+    yaw = np.mean([abs(gaits[n]["yaw_rate_rps"]["mean"]) for n in (11, 12, 13, 14)])
+    turned = np.degrees(yaw * doc["duration_s"])
+    mean = np.mean([gaits[n]["deviation_angle_deg"]["mean"] for n in (11, 12, 13, 14)])
+    assert (f"Ours: a yaw rate of {yaw:.4f} rad/s turns the heading by {turned:.1f}° over the "
+            f"{doc['duration_s']:g} s rollout; on a steady turn the net displacement deviates by half of "
+            f"that, {turned / 2:.1f}°, against the measured {mean:.1f}°.") in text
+    coverage = _curves(records, "ours_seed0").get("Episode/coverage")
+    if coverage is None:  # the tiny runs end before any episode: no sentence without the curve
+        assert "unweighted coverage term" not in text
+    else:
+        assert f"Ours {np.nanmean(coverage[-50:]):.1f}, w/o Cov." in text
 
 
 def test_report_writes_its_figures(report):
