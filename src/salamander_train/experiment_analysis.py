@@ -45,6 +45,17 @@ def metric(records: Sequence[Record], doc: str, gait: int, key: str) -> dict[str
     return None if any(e is None for e in entries) else pooled(entries)
 
 
+FIRST_UPDATES, LAST_UPDATES = slice(0, 50), slice(-50, None)  # what "at the start / end" averages
+
+
+def curve_mean(record: Record, tag: str, window: slice) -> float:
+    """A training curve's mean over `window` of its logged updates (NaN when the run did not log it)."""
+    values = record.curves.get(tag)
+    if values is None or not np.isfinite(values[window]).any():
+        return float("nan")
+    return float(np.nanmean(values[window]))
+
+
 def rewards(records: Sequence[Record]) -> dict[int, float]:
     """Cumulative reward per gait (mean over repetitions and seeds) from the eval_reward records."""
     numbers = [g["gait"] for g in records[0].eval_reward["gaits"]]

@@ -116,12 +116,21 @@ def _motion_note(label: str, records: list[Record]) -> str:
                           for g in pv.DEVIATION_DISTANCE_GAITS]))
     text = (f"{label} moves at {speed:.3f} m/s on those translational gaits and turns at {turn:.3f} rad/s "
             "on gaits 5 and 6")
-    if speed < success.MIN_SPEED_MPS and turn < success.MIN_YAW_RATE_RPS:
-        return (f"{text}, below the success bar's {success.MIN_SPEED_MPS} m/s and "
-                f"{success.MIN_YAW_RATE_RPS} rad/s: it barely moves, so its deviation angles are the "
-                "direction of a body swaying in place and its small deviation distances come from not "
-                "turning, not from turning in place.")
-    return text + "."
+    if not (speed < success.MIN_SPEED_MPS and turn < success.MIN_YAW_RATE_RPS):
+        return text + "."
+    text = (f"{text}, below the success bar's {success.MIN_SPEED_MPS} m/s and "
+            f"{success.MIN_YAW_RATE_RPS} rad/s: it barely moves, so its deviation angles are the "
+            "direction of a body swaying in place and its small deviation distances come from not "
+            "turning, not from turning in place.")
+    r = records[0]
+    start, end = (analysis.curve_mean(r, "Episode/total", w)
+                  for w in (analysis.FIRST_UPDATES, analysis.LAST_UPDATES))
+    toward = analysis.curve_mean(r, "Episode/toward", analysis.LAST_UPDATES)
+    if np.isfinite([start, end, toward]).all():
+        text += (f" In training ({r.path.name}) its episode return rose from {start:.1f} to {end:.1f} while "
+                 f"the progress term ended at {toward:.2f}: it learned to avoid the penalties of moving "
+                 "(our reading), not to walk.")
+    return text
 
 
 def _deviation_section(groups: Groups, records: list[Record]) -> str:

@@ -69,25 +69,14 @@ def coverage_section(groups: Groups, figs: draw.FigureDir) -> str:
     if len(legs) == 2:
         word = compare(legs["Ours"], legs["w/o Cov."], "wider", "narrower")
         text.append(f"The legs of Ours sweep a {word} range than those of w/o Cov.")
-    earned = {label: _late_mean(r, "Episode/coverage") for label, r in pairs}
+    earned = {label: analysis.curve_mean(r, "Episode/coverage", analysis.LAST_UPDATES) for label, r in pairs}
     if all(np.isfinite(v) for v in earned.values()):
         text.append("Over all commands, the unweighted coverage term summed per training episode "
-                    f"(mean of the last {LATE_ITERATIONS} updates): "
+                    f"(mean of the last {-analysis.LAST_UPDATES.start} updates): "
                     + ", ".join(f"{k} {v:.1f}" for k, v in earned.items())
                     + "; the leg range above is the backward command alone.")
     return "\n\n".join([head, figs.link("coverage_backward.png", "phases, backward command"),
                         tables.table(["method", "LF", "LH", "RF", "RH", "S"], rows), sentences(text)])
-
-
-LATE_ITERATIONS = 50
-
-
-def _late_mean(record, tag: str) -> float:
-    """A training curve's mean over its last updates (NaN when the run did not log it)."""
-    values = record.curves.get(tag)
-    if values is None or not np.isfinite(values).any():
-        return float("nan")
-    return float(np.nanmean(values[-LATE_ITERATIONS:]))
 
 
 def _diagonal_rows(groups: Groups, method: str) -> tuple[list[list[str]], tuple[float, float, float]]:
