@@ -149,6 +149,18 @@ def test_diagonal_section_relates_heading_drift_to_the_deviation(records, report
         assert f"Ours {np.nanmean(coverage[-50:]):.1f}, w/o Cov." in text
 
 
+def test_provenance_names_the_records_whose_preset_notes_differ(records):
+    from salamander_train.experiment_report import _provenance_section
+
+    rs = load_records(records)  # a fresh copy: the session's records stay as written
+    notes = rs[0].manifest["training"]["notes"]
+    shared = next(k for k in notes if k != "iterations")
+    notes["iterations"] = "an older text"
+    lines = _provenance_section(rs).splitlines()
+    assert f"- `cpu`, iterations: an older text ({rs[0].path.name})" in lines
+    assert f"- `cpu`, {shared}: {notes[shared]}" in lines  # all records carry it: no names
+
+
 def test_report_writes_its_figures(report):
     for name in FIGURES:
         f = report.parent / "figures" / name
