@@ -145,12 +145,22 @@ def forward_and_left(p0: np.ndarray, p1: np.ndarray) -> tuple[float, float]:
     return c * dx + s * dy, -s * dx + c * dy
 
 
+# The emulated bus is a thread of this test process, sharing its GIL with the simulated world, the
+# QTM server and the recorder: on a loaded CI machine it can miss a few 20 ms cycles in a row where
+# servos would not (seen once: a sync read failed 3 tries, 3 cycles in a row -> FAULT, torque off).
+# This test is about walking; the fault on a bus that stops answering is tested in
+# test_dynamixel_bus.py and test_safety.py with the shipped tolerance.
+EMULATOR_COMM_FAILURES = 25  # 0.5 s at 50 Hz, the joint_targets watchdog's timeout
+
+
 def start_nodes(graph, serial_port: str, qtm_port: int) -> dict:
-    """The four hardware-setup nodes with config/hardware.yaml; only the lab's addresses overridden."""
+    """The four hardware-setup nodes with config/hardware.yaml; the lab's addresses overridden, and
+    the bus failure tolerance for the in-process emulator."""
     common = dict(params_file=HARDWARE, namespace=NAMESPACE)
     return {
         "dynamixel_node": graph.start("salamander_hw", "dynamixel_node", **common,
-                                      params={"port": serial_port, "autostart": True}),
+                                      params={"port": serial_port, "autostart": True,
+                                              "max_comm_failures": EMULATOR_COMM_FAILURES}),
         "mocap_node": graph.start("salamander_mocap", "mocap_node", **common,
                                   params={"qualisys_host": "127.0.0.1", "qualisys_port": qtm_port}),
         "tg_node": graph.start("salamander_policy", "tg_node", **common),
