@@ -17,7 +17,7 @@ from salamander.constants import CTRL_DT, EPISODE_STEPS, RESET_HEIGHT, SETTLE_TI
 from salamander.controller import PhaseController
 from salamander.e2e import JointController
 from salamander.pose import body_pose_from_girdles
-from salamander.reward import TERMS, RewardConfig, reward_terms, total_reward
+from salamander.reward import TERMS, RewardConfig, reward_terms, total_reward, weights_length_problem
 from salamander.robot import Robot, RobotConfig
 from salamander.sampler import EpisodeSampler
 from salamander.sim import BatchSim
@@ -85,9 +85,8 @@ class SalamanderEnv(VecEnv):
         """Train on w_1..w_6 from now on (a preset's reward stage); the coverage ablation and the
         joint-space baseline keep w_6 = 0 whatever the stage says.
         """
-        if len(weights) != len(TERMS):
-            raise ValueError(f"reward weights need {len(TERMS)} entries ({', '.join(TERMS)}), "
-                             f"got {len(weights)}")
+        if (problem := weights_length_problem(weights)) is not None:
+            raise ValueError(f"reward weights: {problem}")
         weights = [float(w) for w in weights]
         if not self.cfg.coverage_reward or self.cfg.action_space == "joint":
             weights[TERMS.index("coverage")] = 0.0

@@ -23,8 +23,17 @@ class RewardConfig:
     weights: list[float] = field(default_factory=lambda: [0.1, 0.1, 0.1, 0.1, 0.1, 0.01])
 
     def validate(self):
-        if len(self.weights) != len(TERMS):
-            yield "weights", f"needs {len(TERMS)} entries ({', '.join(TERMS)})"
+        if (problem := weights_length_problem(self.weights)) is not None:
+            yield "weights", problem
+
+
+def weights_length_problem(weights: list[float]) -> str | None:
+    """What is wrong with a w_1..w_6 list's length (None: nothing); one rule for every place
+    that takes reward weights (the env config, a preset's stages, the env at run time).
+    """
+    if len(weights) != len(TERMS):
+        return f"needs {len(TERMS)} entries ({', '.join(TERMS)}), got {len(weights)}"
+    return None
 
 
 def reward_terms(command: np.ndarray, change: np.ndarray, coverage: np.ndarray,

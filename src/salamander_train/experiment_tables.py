@@ -114,7 +114,7 @@ def equivariance_table(records: Sequence[Record]) -> str:
 
 
 def _stages(begun: list[int] | None) -> str:
-    """Records written before stages existed do not say; their presets had none."""
+    """The stages a record's checkpoint had begun; "not recorded" for records older than the field."""
     if begun is None:
         return "not recorded"
     return ", ".join(map(str, begun)) or "none"

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from salamander import config
 from salamander.env import EnvConfig
-from salamander.reward import TERMS
+from salamander.reward import weights_length_problem
 
 PRESET_DIR = Path(__file__).resolve().parents[2] / "config" / "train"
 
@@ -77,8 +77,8 @@ class TrainStage:
     def validate(self):
         if self.from_iteration < 0:
             yield "from_iteration", f"must be >= 0, got {self.from_iteration}"
-        if self.weights is not None and len(self.weights) != len(TERMS):
-            yield "weights", f"needs {len(TERMS)} entries ({', '.join(TERMS)})"
+        if self.weights is not None and (problem := weights_length_problem(self.weights)) is not None:
+            yield "weights", problem
         if self.weights is not None and any(w < 0 for w in self.weights):
             yield "weights", f"must be >= 0, got {self.weights}"
         if self.action_std_max is not None and self.action_std_max <= 0:
