@@ -64,6 +64,8 @@ def summarize(command: Command, rollouts: Rollouts, robots: slice, window_s: flo
         "heading_rad": heading, "turn": command.turn,
         "deviation_angle_deg": (metrics.mean_std(metrics.deviation_angle_deg(disp, heading))
                                 if translational else None),
+        "body_direction_error_deg": (metrics.mean_std(metrics.body_direction_error_deg(pose, heading))
+                                     if translational else None),
         "deviation_distance_m": (None if command.translates
                                  else metrics.mean_std(metrics.deviation_distance_m(pose))),
         "cumulative_reward": metrics.mean_std(
@@ -103,12 +105,13 @@ def markdown(doc: dict) -> str:
     """The JSON's per-gait metrics and verdicts as a Markdown table."""
     verdict = {g["gait"]: ("pass" if g["passed"] else "FAIL") for g in doc["success"]["gaits"]}
     window = doc["cumulative_reward_window_s"]
-    head = ["gait", "name", "category", "dev. angle [deg]", "dev. dist. [m]",
+    head = ["gait", "name", "category", "dev. angle [deg]", "body dir. error [deg]", "dev. dist. [m]",
             f"cum. reward ({window:g} s)", "speed [m/s]", "yaw rate [rad/s]", "progress [m]", "bar"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for g in doc["gaits"]:
         cells = [str(g["gait"]), g["name"], g["category"], _cell(g["deviation_angle_deg"], 2),
-                 _cell(g["deviation_distance_m"], 3), _cell(g["cumulative_reward"], 2),
+                 _cell(g["body_direction_error_deg"], 2), _cell(g["deviation_distance_m"], 3),
+                 _cell(g["cumulative_reward"], 2),
                  _cell(g["speed_mps"], 4), _cell(g["yaw_rate_rps"], 4), _cell(g["progress_m"], 3),
                  verdict.get(g["gait"], "-")]
         rows.append("| " + " | ".join(cells) + " |")

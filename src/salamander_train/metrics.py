@@ -44,8 +44,29 @@ def progress_m(pose: np.ndarray, heading: float) -> np.ndarray:
     gait, whose heading turns with the body, is credited for moving along psi* as it circles;
     without yaw drift this equals the net displacement projected on psi*. Negative: backwards.
     """
-    steps = pose_change(pose[:, :-1], pose[:, 1:])[..., :2].sum(axis=1)
+    steps = body_frame_steps(pose).sum(axis=1)
     return steps[:, 0] * np.cos(heading) + steps[:, 1] * np.sin(heading)
+
+
+def body_frame_steps(pose: np.ndarray) -> np.ndarray:
+    """(N, T, 2) each step's displacement in the body frame the robot had at that step."""
+    return pose_change(pose[:, :-1], pose[:, 1:])[..., :2]
+
+
+def body_direction_error_deg(pose: np.ndarray, heading: float, settled_fraction: float = 0.5) -> np.ndarray:
+    """(N,) signed angle [deg, -180..180] from psi* to the direction the gait walks in its own body
+    frame, from the body-frame steps of the last `settled_fraction` of the rollout.
+
+    The deviation angle mixes two errors: heading that drifts or wanders (the start-up transient
+    included) and a gait that walks off psi* relative to the body. This separates the second: a
+    steady bias here cannot average out over rollouts, while heading wander does.
+    """
+    if not 0.0 < settled_fraction <= 1.0:
+        raise ValueError(f"settled_fraction must be in (0, 1], got {settled_fraction}")
+    steps = body_frame_steps(pose)
+    start = steps.shape[1] - max(1, round(settled_fraction * steps.shape[1]))
+    d = steps[:, start:].sum(axis=1)
+    return np.degrees(wrap_angle(np.arctan2(d[:, 1], d[:, 0]) - heading))
 
 
 def speed_mps(pose: np.ndarray, duration: float) -> np.ndarray:

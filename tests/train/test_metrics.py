@@ -45,6 +45,27 @@ def test_progress_follows_a_curved_path():
     assert abs(metrics.progress_m(pose, math.pi / 2)[0]) < 0.05
 
 
+def test_body_direction_error_separates_gait_bias_from_heading():
+    # heading fixed at yaw pi/2, every step goes 37 deg left of the body's x axis: a diagonal
+    # command (psi* = 45 deg) walks 8 deg off in its body frame, whatever the world heading
+    a, yaw = math.radians(37.0), math.pi / 2
+    steps = np.arange(11)[:, None] * [math.cos(a + yaw), math.sin(a + yaw)]
+    pose = np.concatenate([steps, np.full((11, 1), yaw)], axis=1)[None]
+    assert metrics.body_direction_error_deg(pose, math.pi / 4)[0] == pytest.approx(-8.0)
+    # walking straight ahead while the heading turns: deviation angle grows, body error stays 0
+    t = np.linspace(0.0, math.pi / 2, 201)
+    arc = np.stack([np.sin(t), 1 - np.cos(t), t], axis=-1)[None]
+    assert metrics.deviation_angle_deg(metrics.net_displacement(arc), 0.0)[0] == pytest.approx(45.0)
+    assert metrics.body_direction_error_deg(arc, 0.0)[0] == pytest.approx(0.0, abs=0.5)
+    # only the last half counts: a sideways start-up then straight ahead reads 0
+    start = _pose((0.0, 0.0, 0.0), (0.0, 1.0, 0.0), (1.0, 1.0, 0.0), (2.0, 1.0, 0.0), (3.0, 1.0, 0.0))
+    assert metrics.body_direction_error_deg(start, 0.0)[0] == pytest.approx(0.0, abs=1e-9)
+    assert metrics.body_direction_error_deg(start, 0.0, settled_fraction=1.0)[0] == pytest.approx(
+        math.degrees(math.atan2(1.0, 3.0)))
+    with pytest.raises(ValueError, match="settled_fraction"):
+        metrics.body_direction_error_deg(start, 0.0, settled_fraction=0.0)
+
+
 def test_deviation_distance_and_speed():
     pose = _pose((0.5, 0.5, 0.0), (9.0, 9.0, 1.0), (0.5 + 0.3, 0.5 - 0.4, 2.0))
     assert metrics.deviation_distance_m(pose)[0] == pytest.approx(0.5)
@@ -87,10 +108,12 @@ def test_summarize_applies_each_metric_to_its_gaits():
     rec = _rollouts([fwd, rot, curved], poses)
     a = summarize(fwd, rec, slice(0, 1), 25.0)
     assert a["deviation_angle_deg"]["mean"] == pytest.approx(45.0) and a["deviation_distance_m"] is None
+    assert a["body_direction_error_deg"]["mean"] == pytest.approx(math.degrees(math.atan2(1.0, 0.5)))  # last step
     assert a["speed_mps"]["mean"] == pytest.approx(math.sqrt(2) / 0.2)
     assert a["cumulative_reward"]["mean"] == pytest.approx(2.0)
     b = summarize(rot, rec, slice(1, 2), 25.0)
     assert b["deviation_angle_deg"] is None and b["progress_m"] is None
+    assert b["body_direction_error_deg"] is None
     assert b["deviation_distance_m"]["mean"] == pytest.approx(0.5)
     assert b["yaw_rate_rps"]["mean"] == pytest.approx(-1.0)
     c = summarize(curved, rec, slice(2, 3), 25.0)
