@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 
+from salamander.constants import GAIT_PERIOD
 from salamander.gaits import GAITS
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
@@ -56,7 +57,9 @@ def parse_command(text: str) -> Command:
 def summarize(command: Command, rollouts: Rollouts, robots: slice, window_s: float) -> dict:
     """One gait's entry of the JSON: mean/std over its episodes; null where a metric does not apply."""
     pose, duration = rollouts.pose[robots], rollouts.duration
-    disp = metrics.net_displacement(pose)
+    cycle = round(GAIT_PERIOD / rollouts.dt)
+    disp = metrics.net_displacement(pose, heading_window=min(cycle, rollouts.steps))
+    instant = metrics.net_displacement(pose)
     heading = command.heading
     translational = command.translates and command.turn == 0
     return {
@@ -64,6 +67,8 @@ def summarize(command: Command, rollouts: Rollouts, robots: slice, window_s: flo
         "heading_rad": heading, "turn": command.turn,
         "deviation_angle_deg": (metrics.mean_std(metrics.deviation_angle_deg(disp, heading))
                                 if translational else None),
+        "deviation_angle_instant_deg": (metrics.mean_std(metrics.deviation_angle_deg(instant, heading))
+                                        if translational else None),
         "body_direction_error_deg": (metrics.mean_std(metrics.body_direction_error_deg(pose, heading))
                                      if translational else None),
         "deviation_distance_m": (None if command.translates
@@ -105,12 +110,14 @@ def markdown(doc: dict) -> str:
     """The JSON's per-gait metrics and verdicts as a Markdown table."""
     verdict = {g["gait"]: ("pass" if g["passed"] else "FAIL") for g in doc["success"]["gaits"]}
     window = doc["cumulative_reward_window_s"]
-    head = ["gait", "name", "category", "dev. angle [deg]", "body dir. error [deg]", "dev. dist. [m]",
+    head = ["gait", "name", "category", "dev. angle [deg]", "at start instant [deg]", "body dir. error [deg]",
+            "dev. dist. [m]",
             f"cum. reward ({window:g} s)", "speed [m/s]", "yaw rate [rad/s]", "progress [m]", "bar"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for g in doc["gaits"]:
         cells = [str(g["gait"]), g["name"], g["category"], _cell(g["deviation_angle_deg"], 2),
-                 _cell(g["body_direction_error_deg"], 2), _cell(g["deviation_distance_m"], 3),
+                 _cell(g["deviation_angle_instant_deg"], 2), _cell(g["body_direction_error_deg"], 2),
+                 _cell(g["deviation_distance_m"], 3),
                  _cell(g["cumulative_reward"], 2),
                  _cell(g["speed_mps"], 4), _cell(g["yaw_rate_rps"], 4), _cell(g["progress_m"], 3),
                  verdict.get(g["gait"], "-")]

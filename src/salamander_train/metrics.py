@@ -10,9 +10,25 @@ import numpy as np
 from salamander.pose import pose_change, wrap_angle
 
 
-def net_displacement(pose: np.ndarray) -> np.ndarray:
-    """(N, 2) final minus initial body origin, in the body frame at the start; pose (N, T+1, 3)."""
-    return pose_change(pose[:, 0], pose[:, -1])[:, :2]
+def net_displacement(pose: np.ndarray, heading_window: int = 0) -> np.ndarray:
+    """(N, 2) final minus initial body origin in the start body frame; pose (N, T+1, 3).
+
+    The start frame sits at the initial origin. Its heading is the yaw at the start
+    (`heading_window` 0) or the circular mean of the yaw over the first `heading_window` steps:
+    the girdle line of an undulating body swings within every gait cycle (+-8 deg on lateral and
+    diagonal gaits), so one instant's yaw is the body's heading plus the swing at that phase.
+    """
+    start = np.array(pose[:, 0], dtype=float)
+    start[:, 2] = start_heading(pose, heading_window)
+    return pose_change(start, pose[:, -1])[:, :2]
+
+
+def start_heading(pose: np.ndarray, window: int) -> np.ndarray:
+    """(N,) the yaw at the start (window 0) or its circular mean over poses 0..window."""
+    if window < 0:
+        raise ValueError(f"heading window must be >= 0 steps, got {window}")
+    yaw = np.asarray(pose, dtype=float)[:, : window + 1, 2]
+    return np.arctan2(np.sin(yaw).mean(axis=1), np.cos(yaw).mean(axis=1))
 
 
 def unwrapped_yaw(yaw: np.ndarray) -> np.ndarray:

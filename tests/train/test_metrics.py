@@ -36,6 +36,24 @@ def test_displacement_is_measured_in_the_start_body_frame():
     assert metrics.progress_m(straight, math.pi)[0] == pytest.approx(-1.0)
 
 
+def test_start_heading_of_an_undulating_body_is_its_cycle_mean():
+    # walking straight along world x while the girdle line swings +-8 deg (period 50 steps):
+    # started at the swing's peak, the instant frame reads 8 deg of deviation that is not there
+    t = np.arange(201)
+    swing = math.radians(8.0) * np.cos(2 * math.pi * t / 50)
+    pose = np.stack([0.01 * t, np.zeros_like(swing), swing], axis=-1)[None]
+    instant = metrics.deviation_angle_deg(metrics.net_displacement(pose), 0.0)[0]
+    cycle = metrics.deviation_angle_deg(metrics.net_displacement(pose, heading_window=50), 0.0)[0]
+    assert instant == pytest.approx(8.0)
+    assert cycle == pytest.approx(0.0, abs=0.2)
+    # the circular mean does not break across +-pi: headings 179 and -179 deg average to 180
+    back = _pose((0.0, 0.0, math.radians(179.0)), (0.0, 0.0, math.radians(-179.0)), (-1.0, 0.0, math.pi))
+    assert abs(metrics.start_heading(back, 1)[0]) == pytest.approx(math.pi)
+    np.testing.assert_allclose(metrics.net_displacement(back, heading_window=1), [[1.0, 0.0]], atol=1e-9)
+    with pytest.raises(ValueError, match="heading window"):
+        metrics.start_heading(back, -1)
+
+
 def test_progress_follows_a_curved_path():
     # a full counterclockwise circle of radius 1, heading tangent: net displacement 0, but every
     # step goes straight ahead in the body frame, so progress along psi* = 0 is the path length
@@ -108,12 +126,13 @@ def test_summarize_applies_each_metric_to_its_gaits():
     rec = _rollouts([fwd, rot, curved], poses)
     a = summarize(fwd, rec, slice(0, 1), 25.0)
     assert a["deviation_angle_deg"]["mean"] == pytest.approx(45.0) and a["deviation_distance_m"] is None
+    assert a["deviation_angle_instant_deg"]["mean"] == pytest.approx(45.0)
     assert a["body_direction_error_deg"]["mean"] == pytest.approx(math.degrees(math.atan2(1.0, 0.5)))  # last step
     assert a["speed_mps"]["mean"] == pytest.approx(math.sqrt(2) / 0.2)
     assert a["cumulative_reward"]["mean"] == pytest.approx(2.0)
     b = summarize(rot, rec, slice(1, 2), 25.0)
     assert b["deviation_angle_deg"] is None and b["progress_m"] is None
-    assert b["body_direction_error_deg"] is None
+    assert b["body_direction_error_deg"] is None and b["deviation_angle_instant_deg"] is None
     assert b["deviation_distance_m"]["mean"] == pytest.approx(0.5)
     assert b["yaw_rate_rps"]["mean"] == pytest.approx(-1.0)
     c = summarize(curved, rec, slice(2, 3), 25.0)
@@ -124,6 +143,16 @@ def test_summarize_applies_each_metric_to_its_gaits():
     assert gait_checks(curved, c) == {"yaw_rate_sign": True, "progress": True}
     block = success_block([(fwd, a), (rot, b), (curved, c)])
     assert block["failed_gaits"] == [1, 5] and not block["passed"] and not block["repertoire_complete"]
+
+
+def test_summarize_takes_the_start_heading_over_one_gait_period():
+    # dt 0.1 s, T* = 5 s: the swing of test_start_heading_... averages out over the first 50 steps
+    t = np.arange(201)
+    swing = math.radians(8.0) * np.cos(2 * math.pi * t / 50)
+    rec = _rollouts([Command.from_gait(1)], [np.stack([0.01 * t, np.zeros_like(swing), swing], axis=-1)])
+    entry = summarize(Command.from_gait(1), rec, slice(0, 1), 25.0)
+    assert entry["deviation_angle_deg"]["mean"] == pytest.approx(0.0, abs=0.2)
+    assert entry["deviation_angle_instant_deg"]["mean"] == pytest.approx(8.0)
 
 
 def _ms(v):
