@@ -3,6 +3,8 @@
 # of this preset (seed 0), 21 of 22 gaits within the success bar; 8,963 s logged collection +
 # learning, of which the first 1,500 updates ran on cores shared with other trainings.
 # A fifth stage tried afterwards (w_4 = 3.0 for updates 3601-4000) did not improve the bar.
+# Also tried, not in the preset: w_2 = 2.0 from update 3159 (128 envs) removes the diagonal gaits'
+# 8 deg body-frame bias within 250 updates but brings back a 0.005 rad/s yaw drift on gaits 15-18.
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
