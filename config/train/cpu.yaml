@@ -1,17 +1,18 @@
 # The paper's method scaled to a 2-core CPU machine, in stages (a curriculum, `stages` below).
-# Measured (README, Results; policies/default/training.json): the shipped policy is model_2950.pt
-# of this preset (seed 0), 21 of 22 gaits within the success bar; 8,963 s logged collection +
-# learning, of which the first 1,500 updates ran on cores shared with other trainings.
-# A fifth stage tried afterwards (w_4 = 3.0 for updates 3601-4000) did not improve the bar.
-# Also tried, not in the preset: w_2 = 2.0 from update 3159 (128 envs) removes the diagonal gaits'
-# 8 deg body-frame bias within 250 updates but brings back a 0.005 rad/s yaw drift on gaits 15-18.
+# Measured (README, Results; policies/default/training.json): the shipped policy is model_3250.pt
+# of this preset (seed 0), all 22 gaits within the success bar with the default evaluation seed
+# (two just over it with --seed 1); 10,467 s logged collection + learning in segments, of which
+# the first 1,500 updates ran on cores shared with other trainings, and updates 2,951-3,250 ran
+# with --num-envs 128 (6,400 transitions per update).
+# Tried, not in the preset: w_4 = 3.0 for updates 3601-4000 did not improve the bar; w_2 = 2.0
+# beyond ~3,300 updates brings back a 0.005 rad/s yaw drift on gaits 15-18.
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
   network: "[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update cost (shared/notes/rsl-rl.md)"
   epochs: "5 epochs instead of 20, matching the smaller batch (rsl-rl's default)"
   learning_rate: "adaptive (KL-targeted, desired_kl 0.01) from 1e-3 instead of fixed 1e-3: a fixed 1e-3 on 16x smaller batches is unstable"
-  iterations: "3,000 updates (9.6 M control steps; the shipped checkpoint 2,951 updates, 9.4 M) instead of 100,000 episodes (30 M steps): what 2 CPU cores give in about 3 h"
+  iterations: "3,251 updates (11.4 M control steps, the last 300 with 128 envs) instead of 100,000 episodes (30 M steps): what 2 CPU cores gave in about 3 h"
   stages: "the paper's weights for 1,500 updates, then a heavier yaw penalty (w_4) and, from 1,800, a heavier perpendicular penalty (w_2), then a capped action std with the mirror loss: at 1/6 of the paper's samples the policy walks every gait but keeps a slow yaw drift (up to 0.02 rad/s on diagonals) that the 100 s deviation angle integrates; 5 s pose stacks make that drift cost little with the paper's weights"
 env:
   num_envs: 64
@@ -37,7 +38,7 @@ ppo:
   desired_kl: 0.01
 runner:
   num_steps_per_env: 50
-  max_iterations: 3000
+  max_iterations: 3251
   save_interval: 50
 augmentation: true
 stages:
@@ -54,3 +55,6 @@ stages:
     action_std_max: 0.25
     mirror_loss_coeff: 1.0
     reason: "with the std capped, mirrored samples are off-policy (PPO surrogate loss 0.01 -> 0.14, measured): keep symmetry as rsl-rl's mirror loss and learn on-policy samples only"
+  - from_iteration: 3159
+    weights: [0.1, 2.0, 0.1, 1.0, 0.1, 0.01]
+    reason: "perpendicular penalty w_2 x20: the diagonal gaits walked 8 deg off psi* in their body frame (body_direction_error_deg, +-0.6 deg over rollouts), towards the faster forward/backward direction"
