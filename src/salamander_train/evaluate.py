@@ -18,7 +18,7 @@ from salamander_train import metrics
 from salamander_train.checkpoint import load_any
 from salamander_train.cli import cli_errors, fail
 from salamander_train.files import atomic_write_text
-from salamander_train.rollout import Command, Rollouts, rollout
+from salamander_train.rollout import Command, Rollouts, rollout, steps_for
 from salamander_train.success import success_block
 
 REWARD_WINDOW_S = 25.0
@@ -57,8 +57,7 @@ def parse_command(text: str) -> Command:
 def summarize(command: Command, rollouts: Rollouts, robots: slice, window_s: float) -> dict:
     """One gait's entry of the JSON: mean/std over its episodes; null where a metric does not apply."""
     pose, duration = rollouts.pose[robots], rollouts.duration
-    cycle = round(GAIT_PERIOD / rollouts.dt)
-    disp = metrics.net_displacement(pose, heading_window=min(cycle, rollouts.steps))
+    disp = metrics.net_displacement(pose, heading_window=steps_for(GAIT_PERIOD, rollouts.dt))
     instant = metrics.net_displacement(pose)
     heading = command.heading
     translational = command.translates and command.turn == 0
@@ -111,14 +110,13 @@ def markdown(doc: dict) -> str:
     verdict = {g["gait"]: ("pass" if g["passed"] else "FAIL") for g in doc["success"]["gaits"]}
     window = doc["cumulative_reward_window_s"]
     head = ["gait", "name", "category", "dev. angle [deg]", "at start instant [deg]", "body dir. error [deg]",
-            "dev. dist. [m]",
-            f"cum. reward ({window:g} s)", "speed [m/s]", "yaw rate [rad/s]", "progress [m]", "bar"]
+            "dev. dist. [m]", f"cum. reward ({window:g} s)", "speed [m/s]", "yaw rate [rad/s]",
+            "progress [m]", "bar"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for g in doc["gaits"]:
         cells = [str(g["gait"]), g["name"], g["category"], _cell(g["deviation_angle_deg"], 2),
                  _cell(g["deviation_angle_instant_deg"], 2), _cell(g["body_direction_error_deg"], 2),
-                 _cell(g["deviation_distance_m"], 3),
-                 _cell(g["cumulative_reward"], 2),
+                 _cell(g["deviation_distance_m"], 3), _cell(g["cumulative_reward"], 2),
                  _cell(g["speed_mps"], 4), _cell(g["yaw_rate_rps"], 4), _cell(g["progress_m"], 3),
                  verdict.get(g["gait"], "-")]
         rows.append("| " + " | ".join(cells) + " |")

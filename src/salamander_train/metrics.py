@@ -42,10 +42,15 @@ def net_yaw_change(pose: np.ndarray) -> np.ndarray:
     return yaw[:, -1] - yaw[:, 0]
 
 
+def signed_angle_deg(displacement: np.ndarray, heading: float) -> np.ndarray:
+    """(N,) signed angle [deg, -180..180) from the direction psi* to each (x, y) displacement."""
+    d = np.asarray(displacement, dtype=float)
+    return np.degrees(wrap_angle(np.arctan2(d[:, 1], d[:, 0]) - heading))
+
+
 def deviation_angle_deg(displacement: np.ndarray, heading: float) -> np.ndarray:
     """(N,) angle [deg, 0..180] between the commanded direction psi* and the net displacement."""
-    d = np.asarray(displacement, dtype=float)
-    return np.degrees(np.abs(wrap_angle(np.arctan2(d[:, 1], d[:, 0]) - heading)))
+    return np.abs(signed_angle_deg(displacement, heading))
 
 
 def deviation_distance_m(pose: np.ndarray) -> np.ndarray:
@@ -81,8 +86,7 @@ def body_direction_error_deg(pose: np.ndarray, heading: float, settled_fraction:
         raise ValueError(f"settled_fraction must be in (0, 1], got {settled_fraction}")
     steps = body_frame_steps(pose)
     start = steps.shape[1] - max(1, round(settled_fraction * steps.shape[1]))
-    d = steps[:, start:].sum(axis=1)
-    return np.degrees(wrap_angle(np.arctan2(d[:, 1], d[:, 0]) - heading))
+    return signed_angle_deg(steps[:, start:].sum(axis=1), heading)
 
 
 def speed_mps(pose: np.ndarray, duration: float) -> np.ndarray:
