@@ -6,6 +6,12 @@
 # with --num-envs 128 (6,400 transitions per update).
 # Tried, not in the preset: w_4 = 3.0 for updates 3601-4000 did not improve the bar; w_2 = 2.0
 # beyond ~3,300 updates brings back a 0.005 rad/s yaw drift on gaits 15-18.
+# Not yet within 2 h in one run: this schedule compressed to 2,801 updates at 64 envs
+# (docs/attempts/cpu_2h.yaml: stages from 1500 [w_2 0.3, w_4 1.0], 1750 [std cap 0.5], 1950 [cap
+# 0.25 + mirror loss], 2550 [w_2 2.0]), one uninterrupted run on idle cores, took 1 h 50 min
+# (8.96 M steps, 1,364 steps/s) and fails 8 gaits (11-14, 19-22: 13-28 deg) at each of checkpoints
+# 2600-2800: those gaits walk 12-20 deg off psi* in their body frame (body_direction_error_deg),
+# and 250 updates of w_2 = 2.0 did not lower that; this full schedule ends at 0-5 deg there.
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
