@@ -5,13 +5,7 @@
 # 1,364 steps/s, 471 MB max RSS. Full default-seed eval of checkpoints 2600-2800: each fails
 # gaits 11-14 and 19-22 (deviation 13-28 deg): they walk 12-20 deg off psi* in their body frame
 # (body_direction_error_deg), and 250 updates of w_2 = 2.0 do not lower that.
-notes:
-  batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
-  network: "[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update cost (shared/notes/rsl-rl.md)"
-  epochs: "5 epochs instead of 20, matching the smaller batch (rsl-rl's default)"
-  learning_rate: "adaptive (KL-targeted, desired_kl 0.01) from 1e-3 instead of fixed 1e-3: a fixed 1e-3 on 16x smaller batches is unstable"
-  iterations: "2,801 updates (9.0 M control steps) instead of 100,000 episodes (30 M steps): what 2 CPU cores give in 2 h"
-  stages: "the paper's weights for 1,500 updates, then a heavier yaw penalty (w_4) and, from 1,800, a heavier perpendicular penalty (w_2), then a capped action std with the mirror loss: at 1/6 of the paper's samples the policy walks every gait but keeps a slow yaw drift (up to 0.02 rad/s on diagonals) that the 100 s deviation angle integrates; 5 s pose stacks make that drift cost little with the paper's weights"
+# Deviations from the paper and their reasons: the notes of config/train/cpu.yaml.
 env:
   num_envs: 64
   threads: 2

@@ -36,12 +36,17 @@ def test_displacement_is_measured_in_the_start_body_frame():
     assert metrics.progress_m(straight, math.pi)[0] == pytest.approx(-1.0)
 
 
+def _undulating_walk() -> np.ndarray:
+    """(201, 3) poses: straight along world x at 0.01 m/step, girdle line swinging +-8 deg, period 50 steps."""
+    t = np.arange(201)
+    swing = math.radians(8.0) * np.cos(2 * math.pi * t / 50)
+    return np.stack([0.01 * t, np.zeros_like(swing), swing], axis=-1)
+
+
 def test_start_heading_of_an_undulating_body_is_its_cycle_mean():
     # walking straight along world x while the girdle line swings +-8 deg (period 50 steps):
     # started at the swing's peak, the instant frame reads 8 deg of deviation that is not there
-    t = np.arange(201)
-    swing = math.radians(8.0) * np.cos(2 * math.pi * t / 50)
-    pose = np.stack([0.01 * t, np.zeros_like(swing), swing], axis=-1)[None]
+    pose = _undulating_walk()[None]
     instant = metrics.deviation_angle_deg(metrics.net_displacement(pose), 0.0)[0]
     cycle = metrics.deviation_angle_deg(metrics.net_displacement(pose, heading_window=50), 0.0)[0]
     assert instant == pytest.approx(8.0)
@@ -147,9 +152,7 @@ def test_summarize_applies_each_metric_to_its_gaits():
 
 def test_summarize_takes_the_start_heading_over_one_gait_period():
     # dt 0.1 s, T* = 5 s: the swing of test_start_heading_... averages out over the first 50 steps
-    t = np.arange(201)
-    swing = math.radians(8.0) * np.cos(2 * math.pi * t / 50)
-    rec = _rollouts([Command.from_gait(1)], [np.stack([0.01 * t, np.zeros_like(swing), swing], axis=-1)])
+    rec = _rollouts([Command.from_gait(1)], [_undulating_walk()])
     entry = summarize(Command.from_gait(1), rec, slice(0, 1), 25.0)
     assert entry["deviation_angle_deg"]["mean"] == pytest.approx(0.0, abs=0.2)
     assert entry["deviation_angle_instant_deg"]["mean"] == pytest.approx(8.0)
