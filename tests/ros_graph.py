@@ -248,6 +248,21 @@ def spin_until(node, predicate: Callable[[], bool], timeout: float = 10.0) -> bo
         executor.shutdown()
 
 
+def call_service(node, client, request, attempts: int = 3, timeout: float = 10.0):
+    """`client`'s response to `request`, sent again when a response does not come.
+
+    service_is_ready() sees the server's request reader only; a response sent before the
+    server has matched this client's response reader is dropped ("failed to send response"),
+    a discovery race of Fast DDS, not a fault of the node under test.
+    """
+    for _ in range(attempts):
+        future = client.call_async(request)
+        if spin_until(node, future.done, timeout):
+            return future.result()
+        client.remove_pending_request(future)
+    raise AssertionError(f"{client.service_name}: no response in {attempts} x {timeout} s")
+
+
 @pytest.fixture
 def graph(tmp_path: Path) -> Iterator[RosGraph]:
     """Node processes for one test, stopped at teardown (logs shown if the test failed)."""

@@ -1,17 +1,18 @@
 # The paper's method scaled to a 2-core CPU machine, in stages (a curriculum, `stages` below).
 # Measured (README, Results; policies/default/training.json): the shipped policy is model_3250.pt
 # of this preset (seed 0), all 22 gaits within the success bar with the default evaluation seed
-# (two just over it with --seed 1); 10,467 s logged collection + learning in segments, of which
+# and with --seed 1 (solver tolerance 1e-8; trained at 1e-10); 10,467 s logged collection + learning in segments, of which
 # the first 1,500 updates ran on cores shared with other trainings, and updates 2,951-3,250 ran
 # with --num-envs 128 (6,400 transitions per update).
 # Tried, not in the preset: w_4 = 3.0 for updates 3601-4000 did not improve the bar; w_2 = 2.0
 # beyond ~3,300 updates brings back a 0.005 rad/s yaw drift on gaits 15-18.
-# Not yet within 2 h in one run: this schedule compressed to 2,801 updates at 64 envs
-# (docs/attempts/cpu_2h.yaml: stages from 1500 [w_2 0.3, w_4 1.0], 1750 [std cap 0.5], 1950 [cap
-# 0.25 + mirror loss], 2550 [w_2 2.0]), one uninterrupted run on idle cores, took 1 h 50 min
-# (8.96 M steps, 1,364 steps/s) and fails 8 gaits (11-14, 19-22: 13-28 deg) at each of checkpoints
-# 2600-2800: those gaits walk 12-20 deg off psi* in their body frame (body_direction_error_deg),
-# and 250 updates of w_2 = 2.0 did not lower that; this full schedule ends at 0-5 deg there.
+# Not yet within 2 h in one run: this preset as it stands (64 envs throughout, solver tolerance
+# 1e-8), one uninterrupted run on idle cores, took 1 h 54 min (10.40 M steps, 1,523 steps/s); its
+# checkpoints 3100-3250 hold every translational heading within 4.3-5.9 deg but walk the lateral
+# gaits 3-4 at 0.0186 m/s (bar 0.02; docs/attempts/cpu_one_run_model_3200_eval.json), down from
+# 0.026 at update 1500 to 0.018 at 2100, in the heavier w_4 / w_2 stages. Compressed
+# to 2,801 updates (docs/attempts/cpu_2h.yaml, 1 h 50 min at tolerance 1e-10) it failed gaits
+# 11-14 and 19-22 (13-28 deg, a 12-20 deg body-frame lean).
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"

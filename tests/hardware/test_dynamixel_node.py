@@ -4,7 +4,7 @@ import time
 
 import pytest
 from emulators.dynamixel_bus import EmulatedBus
-from ros_graph import requires_ros, spin_until
+from ros_graph import call_service, requires_ros, spin_until
 
 from salamander.constants import JOINT_NAMES, TG_OFFSET
 
@@ -86,9 +86,7 @@ def test_reset_leaves_estop_and_limp_by_rehoming(graph, ros_context) -> None:
         assert spin_until(node, lambda: estop.service_is_ready() and reset.service_is_ready(), 10.0)
 
         def call(client) -> Trigger.Response:
-            future = client.call_async(Trigger.Request())
-            assert spin_until(node, future.done, 10.0), graph.report()
-            return future.result()
+            return call_service(node, client, Trigger.Request())
 
         def goal(servo_id: int) -> int:
             with emu.lock:

@@ -15,7 +15,7 @@ import math
 import pytest
 import yaml
 from graph_client import require_policy
-from ros_graph import WORKSPACE, RosGraph, requires_ros, spin_until
+from ros_graph import WORKSPACE, RosGraph, call_service, requires_ros, spin_until
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, requires_ros]
 
@@ -64,12 +64,10 @@ def node_parameters(node, name: str, timeout: float) -> dict[str, object]:
     assert spin_until(node, lambda: lister.service_is_ready() and getter.service_is_ready(), timeout), (
         f"{name}: no parameter services"
     )
-    future = lister.call_async(ListParameters.Request(depth=ListParameters.Request.DEPTH_RECURSIVE))
-    assert spin_until(node, future.done, 10.0)
-    names = list(future.result().result.names)
-    future = getter.call_async(GetParameters.Request(names=names))
-    assert spin_until(node, future.done, 10.0)
-    return {n: parameter_value_to_python(v) for n, v in zip(names, future.result().values, strict=True)}
+    request = ListParameters.Request(depth=ListParameters.Request.DEPTH_RECURSIVE)
+    names = list(call_service(node, lister, request).result.names)
+    values = call_service(node, getter, GetParameters.Request(names=names)).values
+    return {n: parameter_value_to_python(v) for n, v in zip(names, values, strict=True)}
 
 
 @pytest.mark.parametrize("setup", ["sim", "hardware"])

@@ -3,8 +3,10 @@
 <mujoco model="salamander_scene">
   <include file="robot.xml"/>
 
+  <!-- tolerance 1e-8 is MuJoCo's default: 1e-10 took ~20% more physics time (one more Newton
+       iteration per step) for differences far below what the contacts' chaos adds in a second. -->
   <option timestep="0.005" integrator="implicitfast" cone="elliptic" solver="Newton"
-          iterations="50" tolerance="1e-10"/>
+          iterations="50" tolerance="1e-8"/>
 
   <visual>
     <headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3" specular="0 0 0"/>
