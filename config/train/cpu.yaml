@@ -1,9 +1,9 @@
 # The paper's method scaled to a 2-core CPU machine, in stages (a curriculum, `stages` below).
 # Measured (README, Results; policies/default/training.json): the shipped policy is model_3250.pt
 # of this preset (seed 0), all 22 gaits within the success bar with the default evaluation seed
-# and with --seed 1 (solver tolerance 1e-8; trained at 1e-10); 10,467 s logged collection + learning in segments, of which
-# the first 1,500 updates ran on cores shared with other trainings, and updates 2,951-3,250 ran
-# with --num-envs 128 (6,400 transitions per update).
+# and with --seed 1 (solver tolerance 1e-8; trained at 1e-10); 10,467 s logged collection +
+# learning in segments, of which the first 1,500 updates ran on cores shared with other
+# trainings, and updates 2,951-3,250 ran with --num-envs 128 (6,400 transitions per update).
 # Tried, not in the preset: w_4 = 3.0 for updates 3601-4000 did not improve the bar; w_2 = 2.0
 # beyond ~3,300 updates brings back a 0.005 rad/s yaw drift on gaits 15-18.
 # Not yet within 2 h in one run: this preset as it stands (64 envs throughout, solver tolerance

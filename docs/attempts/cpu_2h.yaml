@@ -3,8 +3,8 @@
 # `python -m salamander_train train --preset docs/attempts/cpu_2h.yaml --seed 0 --run-dir runs/cpu_2h`
 # ran uninterrupted on idle cores (solver tolerance 1e-10 then): 1 h 49 min 37 s wall-clock,
 # 8,963,200 control steps, 1,364 steps/s, 471 MB max RSS. Full default-seed eval of checkpoints
-# 2600-2800: each fails gaits 11-14 and 19-22 (deviation 13-28 deg): they walk 12-20 deg off psi* in their body frame
-# (body_direction_error_deg), and 250 updates of w_2 = 2.0 do not lower that.
+# 2600-2800: each fails gaits 11-14 and 19-22 (deviation 13-28 deg): they walk 12-20 deg off psi*
+# in their body frame (body_direction_error_deg), and 250 updates of w_2 = 2.0 do not lower that.
 # Deviations from the paper and their reasons: the notes of config/train/cpu.yaml.
 env:
   num_envs: 64
