@@ -13,6 +13,9 @@
 # 0.026 at update 1500 to 0.018 at 2100, in the heavier w_4 / w_2 stages. Compressed
 # to 2,801 updates (docs/attempts/cpu_2h.yaml, 1 h 50 min at tolerance 1e-10) it failed gaits
 # 11-14 and 19-22 (13-28 deg, a 12-20 deg body-frame lean).
+# Tails resumed from that run's update 1750 (docs/attempts): w_1 x2 from 1800 keeps the lateral
+# speed but lets gaits 1-2 wander (cpu_w1x2.yaml); beta 3.5 / epsilon 4.2 from 1800 passes 21/22,
+# all but gait 1 at 11 deg (cpu_beta.yaml).
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"

@@ -5,6 +5,7 @@ baseline) and task (sampler, reward) are separate pieces; this class is the loop
 and converts to torch. Episodes last 300 control steps and end only by time-out.
 """
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -68,7 +69,7 @@ class SalamanderEnv(VecEnv):
         self.rng = np.random.default_rng(seed)
         self.sampler = EpisodeSampler(cfg.num_envs, self.rng, gaits)
         self.gait = np.zeros(cfg.num_envs, dtype=np.int64)
-        self.set_reward_weights(cfg.reward.weights)
+        self.set_reward(cfg.reward)
         self.episode_length_buf = torch.zeros(cfg.num_envs, dtype=torch.long)
         self._episode_sums = {k: np.zeros(cfg.num_envs) for k in (*TERMS, "total", "no_coverage")}
         obs_matrix = (symmetry.observation_matrix if cfg.action_space == "phase"
@@ -81,16 +82,16 @@ class SalamanderEnv(VecEnv):
                                              dtype=torch.float32)
         self.reset_envs(np.arange(cfg.num_envs))
 
-    def set_reward_weights(self, weights: list[float]) -> None:
-        """Train on w_1..w_6 from now on (a preset's reward stage); the coverage ablation and the
-        joint-space baseline keep w_6 = 0 whatever the stage says.
+    def set_reward(self, reward: RewardConfig) -> None:
+        """Train on these factors and weights w_1..w_6 from now on (a preset's reward stage); the
+        coverage ablation and the joint-space baseline keep w_6 = 0 whatever the stage says.
         """
-        if (problem := weights_length_problem(weights)) is not None:
+        if (problem := weights_length_problem(reward.weights)) is not None:
             raise ValueError(f"reward weights: {problem}")
-        weights = [float(w) for w in weights]
+        weights = [float(w) for w in reward.weights]
         if not self.cfg.coverage_reward or self.cfg.action_space == "joint":
             weights[TERMS.index("coverage")] = 0.0
-        self.weights = weights
+        self.reward = dataclasses.replace(reward, weights=weights)
 
     def reset_envs(self, ids: np.ndarray) -> None:
         """New episodes for robots `ids`: sampled phases and command, settled rest posture."""
@@ -114,8 +115,8 @@ class SalamanderEnv(VecEnv):
         self.sim.step(targets)
         self.controller.record(body_pose_from_girdles(self.sim.front, self.sim.hind))
         terms = reward_terms(self.controller.command, self.controller.poses.change(),
-                             self.controller.coverage(), self.cfg.reward)
-        reward = total_reward(terms, self.weights)
+                             self.controller.coverage(), self.reward)
+        reward = total_reward(terms, self.reward.weights)
         if self.cfg.action_space == "joint":
             terms["smoothness"] = -self.controller.smoothness()
             reward = reward + self.cfg.smoothness_weight * terms["smoothness"]

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 TERMS: tuple[str, ...] = ("toward", "perp", "turn", "u_turn", "u_move", "coverage")
+SHAPE_PARAMS: tuple[str, ...] = ("alpha", "beta", "zeta", "epsilon", "delta")
 
 
 @dataclass(frozen=True)

@@ -1,11 +1,12 @@
 """Training presets: YAML under config/train/, validated into dataclasses on load."""
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from salamander import config
 from salamander.env import EnvConfig
-from salamander.reward import weights_length_problem
+from salamander.reward import SHAPE_PARAMS, RewardConfig, weights_length_problem
 
 PRESET_DIR = Path(__file__).resolve().parents[2] / "config" / "train"
 
@@ -65,13 +66,16 @@ class TrainStage:
     entropy bonus has grown, so the noisy training rollouts behave like the deterministic policy.
     With a small std the mirrored samples of data augmentation are off-policy for PPO (their
     log-probability ratios explode), so a low-noise stage keeps the symmetry prior as rsl-rl's
-    mirror loss instead (`mirror_loss_coeff`; augmented runs only).
+    mirror loss instead (`mirror_loss_coeff`; augmented runs only). `reward_shape` changes the
+    paper's per-command factors (alpha, beta, zeta, epsilon, delta) where one gait family needs
+    a different trade-off than another, which the global weights cannot give.
     """
 
     from_iteration: int
     weights: list[float] | None = None  # w_1..w_6, replacing env.reward.weights
     action_std_max: float | None = None  # cap on the Gaussian action std
     mirror_loss_coeff: float | None = None  # symmetry by mirror loss instead of augmentation
+    reward_shape: dict[str, float] | None = None  # alpha..delta replacing env.reward's
     reason: str = ""
 
     def validate(self):
@@ -85,6 +89,11 @@ class TrainStage:
             yield "action_std_max", f"must be > 0, got {self.action_std_max}"
         if self.mirror_loss_coeff is not None and self.mirror_loss_coeff <= 0:
             yield "mirror_loss_coeff", f"must be > 0, got {self.mirror_loss_coeff}"
+        for name, value in (self.reward_shape or {}).items():
+            if name not in SHAPE_PARAMS:
+                yield f"reward_shape.{name}", f"unknown, expected one of {', '.join(SHAPE_PARAMS)}"
+            elif value < 0:
+                yield f"reward_shape.{name}", f"must be >= 0, got {value}"
 
 
 @dataclass(frozen=True)
@@ -113,6 +122,11 @@ class TrainConfig:
     def reward_weights(self, iteration: int) -> list[float]:
         """The w_1..w_6 that iteration `iteration` trains on: the last stage's, else the env's."""
         return list(self._latest(iteration, "weights") or self.env.reward.weights)
+
+    def reward_config(self, iteration: int) -> RewardConfig:
+        """The reward factors and weights that iteration `iteration` trains on."""
+        shape = self._latest(iteration, "reward_shape") or {}
+        return dataclasses.replace(self.env.reward, weights=self.reward_weights(iteration), **shape)
 
     def action_std_max(self, iteration: int) -> float | None:
         """The action-std cap in force at `iteration` (None: uncapped)."""

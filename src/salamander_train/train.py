@@ -135,7 +135,7 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         steps_per_it = cfg.env.num_envs * cfg.runner.num_steps_per_env
 
         def next_iteration(iteration: int) -> None:
-            env.set_reward_weights(cfg.reward_weights(iteration))
+            env.set_reward(cfg.reward_config(iteration))
             _cap_action_std(runner, cfg.action_std_max(iteration))
             _set_symmetry_mode(runner, cfg.mirror_loss_coeff(iteration))
 
