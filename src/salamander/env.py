@@ -5,8 +5,7 @@ baseline) and task (sampler, reward) are separate pieces; this class is the loop
 and converts to torch. Episodes last 300 control steps and end only by time-out.
 """
 
-import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import torch
@@ -91,7 +90,7 @@ class SalamanderEnv(VecEnv):
         weights = [float(w) for w in reward.weights]
         if not self.cfg.coverage_reward or self.cfg.action_space == "joint":
             weights[TERMS.index("coverage")] = 0.0
-        self.reward = dataclasses.replace(reward, weights=weights)
+        self.reward = replace(reward, weights=weights)
 
     def reset_envs(self, ids: np.ndarray) -> None:
         """New episodes for robots `ids`: sampled phases and command, settled rest posture."""

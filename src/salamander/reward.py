@@ -4,12 +4,11 @@ All terms read the command [v*_x, v*_y, omega*], the pose change (dx, dy, dpsi) 
 stack and the leg coverages; they are batched over robots.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 TERMS: tuple[str, ...] = ("toward", "perp", "turn", "u_turn", "u_move", "coverage")
-SHAPE_PARAMS: tuple[str, ...] = ("alpha", "beta", "zeta", "epsilon", "delta")
 
 
 @dataclass(frozen=True)
@@ -26,6 +25,10 @@ class RewardConfig:
     def validate(self):
         if (problem := weights_length_problem(self.weights)) is not None:
             yield "weights", problem
+
+
+SHAPE_PARAMS: tuple[str, ...] = tuple(f.name for f in fields(RewardConfig) if f.name != "weights")
+"""The per-command factors (alpha, beta, zeta, epsilon, delta) a training stage may replace."""
 
 
 def weights_length_problem(weights: list[float]) -> str | None:

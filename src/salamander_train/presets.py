@@ -1,7 +1,6 @@
 """Training presets: YAML under config/train/, validated into dataclasses on load."""
 
-import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from salamander import config
@@ -126,7 +125,7 @@ class TrainConfig:
     def reward_config(self, iteration: int) -> RewardConfig:
         """The reward factors and weights that iteration `iteration` trains on."""
         shape = self._latest(iteration, "reward_shape") or {}
-        return dataclasses.replace(self.env.reward, weights=self.reward_weights(iteration), **shape)
+        return replace(self.env.reward, weights=self.reward_weights(iteration), **shape)
 
     def action_std_max(self, iteration: int) -> float | None:
         """The action-std cap in force at `iteration` (None: uncapped)."""
