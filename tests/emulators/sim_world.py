@@ -54,9 +54,10 @@ class Mount:
 
 @dataclass(frozen=True)
 class Sample:
-    """One step of the world: wall time, body pose, goal and present joint angles [rad]."""
+    """One step of the world: wall and sim time, body pose, goal and present joint angles [rad]."""
 
     wall: float
+    sim: float
     pose: np.ndarray  # x [m], y [m], yaw [rad]
     goal: np.ndarray
     present: np.ndarray
@@ -128,4 +129,4 @@ class SimWorld:
             with self._lock:
                 self._girdles_mm = girdles
             pose = body_pose_from_girdles(girdles[0] * 1e-3, girdles[1] * 1e-3)
-            self.samples.append(Sample(time.monotonic(), pose, goal, present, torque))
+            self.samples.append(Sample(time.monotonic(), self.runner.time, pose, goal, present, torque))
