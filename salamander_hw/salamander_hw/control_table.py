@@ -19,6 +19,7 @@ POSITION_D_GAIN = (80, 2)
 POSITION_I_GAIN = (82, 2)
 POSITION_P_GAIN = (84, 2)
 BUS_WATCHDOG = (98, 1)  # unit 20 ms, 0 disables / clears an expired watchdog
+WATCHDOG_EXPIRED = 0xFF  # what Bus Watchdog reads once it fired (e-Manual, Bus Watchdog)
 PROFILE_ACCELERATION = (108, 4)
 PROFILE_VELOCITY = (112, 4)
 GOAL_POSITION = (116, 4)

@@ -127,6 +127,7 @@ class ServoHealth:
     hardware_error: int
     voltage: float  # V
     temperature: float  # deg C
+    watchdog_expired: bool = False  # Bus Watchdog reads 255: the servo stopped, goals are refused
 
     @property
     def error_text(self) -> str:
@@ -378,9 +379,15 @@ class DynamixelBus:
         return JointReading(position=pos, velocity=vel, current=cur, ticks=ticks)
 
     def read_health(self, index: int) -> ServoHealth:
-        """Hardware error status, input voltage and temperature of the joint at `index`."""
+        """Hardware error status, Bus Watchdog, input voltage and temperature of joint `index`.
+
+        An expired Bus Watchdog says nothing on the bus: the servo stops and refuses Goal
+        Position writes, which are sync writes without a status packet, so only reading the
+        register tells the node that the servo no longer follows it.
+        """
         joint = self.config.joints[index]
         error = self.read_register(joint.servo_id, ct.HARDWARE_ERROR_STATUS)
+        expired = self.read_register(joint.servo_id, ct.BUS_WATCHDOG) == ct.WATCHDOG_EXPIRED
         address, length = ct.HEALTH_BLOCK
         data: list[int] = []
 
@@ -391,7 +398,7 @@ class DynamixelBus:
 
         self._transact(f"read address {address}", joint.servo_id, read_block)
         voltage = (data[0] | data[1] << 8) * ct.VOLTAGE_V_PER_UNIT
-        return ServoHealth(joint.name, joint.servo_id, error, voltage, float(data[2]))
+        return ServoHealth(joint.name, joint.servo_id, error, voltage, float(data[2]), expired)
 
     def next_health(self) -> ServoHealth:
         """Health of the next servo in turn, so diagnostics cost one servo per call."""

@@ -195,6 +195,7 @@ class DynamixelNode(Node):
         """Read, decide, write: one bus round per timer tick."""
         now = time.monotonic()
         self.cycle += 1
+        mode_before = self.monitor.mode  # the bus round below may already latch FAULT
         try:
             reading = self.bus.read_state()
             self.present = reading.position
@@ -203,10 +204,10 @@ class DynamixelNode(Node):
             if self.cycle % HEALTH_EVERY == 0:
                 health = self.bus.next_health()
                 self.health[health.servo_id] = health
+                self.monitor.on_health(health.servo_id, health.watchdog_expired)
         except DynamixelError as exc:
             self.get_logger().warning(f"bus: {exc}", throttle_duration_sec=1.0)
             self.monitor.on_comm(False)
-        mode_before = self.monitor.mode
         command = self.monitor.step(self.present, now)
         if self.monitor.mode is not mode_before:
             self.get_logger().info(f"{self.monitor.mode.value}: {self.monitor.reason}")

@@ -154,6 +154,16 @@ class SafetyMonitor:
         if self._failures >= self.config.max_comm_failures and self.mode is not Mode.ESTOP:
             self._set(Mode.FAULT, f"{self._failures} consecutive bus failures")
 
+    def on_health(self, servo_id: int, watchdog_expired: bool) -> None:
+        """A servo whose Bus Watchdog fired has stopped and refuses goals -> FAULT (latched).
+
+        The node can not tell how long the servo has ignored it, and clearing the watchdog would
+        let the next goal jump to wherever the targets went meanwhile: re-home with ~/reset.
+        """
+        if watchdog_expired and self.mode not in TORQUE_OFF:
+            self._set(Mode.FAULT, f"Bus Watchdog expired on ID {servo_id}: the servos stopped "
+                                  "following; ~/reset re-homes")  # fmt: skip
+
     def emergency_stop(self) -> None:
         """Latch torque off until the next `activate`."""
         self._set(Mode.ESTOP, "emergency stop")

@@ -192,7 +192,9 @@ def test_bus_watchdog_expires_and_is_cleared(emu: EmulatedBus) -> None:
         with emu.lock:
             assert all(s.watchdog_expired for s in emu.servos.values())
             assert emu.servos[1].get(116, 4) == 2048  # goal refused
+        assert bus.read_health(0).watchdog_expired  # the only way the node can know
         bus.configure()  # writes 0: clears the expired watchdog
+        assert not bus.read_health(0).watchdog_expired
         bus.set_torque(True)
         bus.write_goal_positions(np.full(15, 0.2))
         time.sleep(0.01)

@@ -3,7 +3,7 @@
 import time
 
 import pytest
-from emulators.dynamixel_bus import EmulatedBus
+from emulators.dynamixel_bus import BUS_WATCHDOG, WATCHDOG_EXPIRED, EmulatedBus
 from ros_graph import call_service, requires_ros, spin_until
 
 from salamander.constants import JOINT_NAMES, TG_OFFSET
@@ -146,4 +146,24 @@ def test_reset_leaves_estop_and_limp_by_rehoming(graph, ros_context) -> None:
         follow(0.1, 2113)
         assert proc.output().count("]: torque on, moving to the rest posture") == 3  # start + 2 resets
         node.destroy_node()
+        graph.stop()
+
+
+def test_expired_bus_watchdog_is_noticed_and_faults(graph) -> None:
+    """A servo whose watchdog fired refuses goals without a word on the bus: the node must read it."""
+    with EmulatedBus() as emu:
+        node_proc = graph.start(
+            "salamander_hw", "dynamixel_node", namespace=NAMESPACE,
+            params=dict(port=emu.port, baud_rate=1_000_000, autostart=True, control_rate_hz=50.0,
+                        homing_speed=5.0, bus_watchdog_20ms=25),
+        )  # fmt: skip
+        assert node_proc.wait_for("at rest posture", 15.0), graph.report()
+        with emu.lock:
+            emu.servos[7].table[BUS_WATCHDOG] = WATCHDOG_EXPIRED
+        # health is read round-robin, one servo per 5 cycles: ID 7 within 1.5 s at 50 Hz
+        assert node_proc.wait_for("fault: Bus Watchdog expired on ID 7", 5.0), graph.report()
+        deadline = time.monotonic() + 2.0
+        while any(s.torque for s in emu.servos.values()) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not any(s.torque for s in emu.servos.values()), graph.report()
         graph.stop()

@@ -45,8 +45,9 @@ POLICY = Path(os.environ.get("SALAMANDER_TEST_POLICY") or WORKSPACE / "policies"
 WALK_TIME = 20.0  # [s] of gait 1
 # [m] in WALK_TIME: that the loop walks the body forward, not how fast. In wall-clock time the
 # distance is the machine's: 1.9-2.6 m measured here (also with training on both cores), 0.6 m
-# once on CI, with smaller joint motion (the policy commanded less phase motion; walk_summary now
-# prints it). The policy's speed is measured in sim time: `salamander_train eval`, test_walking.py.
+# once on CI with smaller joint spans (likely emulated Bus Watchdogs firing on a stalled test
+# process: see EMULATOR_BUS_WATCHDOG_20MS). The policy's speed is measured in sim time
+# (`salamander_train eval`, tests/ros/test_walking.py).
 MIN_FORWARD = 0.3
 MAX_DRIFT_RATIO = 0.5  # sideways / forward
 MIN_EXCURSION = 0.8 * TG_AMPLITUDE  # [rad] how far some joint gets from the rest posture
@@ -155,16 +156,22 @@ def forward_and_left(p0: np.ndarray, p1: np.ndarray) -> tuple[float, float]:
 # This test is about walking; the fault on a bus that stops answering is tested in
 # test_dynamixel_bus.py and test_safety.py with the shipped tolerance.
 EMULATOR_COMM_FAILURES = 25  # 0.5 s at 50 Hz, the joint_targets watchdog's timeout
+# The emulated servos judge the Bus Watchdog by when their thread handles a packet, so a stalled
+# test process looks like a silent computer (seen under load: every watchdog fired, the servos
+# stopped and the robot stood while the node walked). The longest period the servo allows; the
+# expiry itself is tested in test_dynamixel_bus.py and test_safety.py.
+EMULATOR_BUS_WATCHDOG_20MS = 127  # 2.54 s
 
 
 def start_nodes(graph, serial_port: str, qtm_port: int) -> dict:
     """The four hardware-setup nodes with config/hardware.yaml; the lab's addresses overridden, and
-    the bus failure tolerance for the in-process emulator."""
+    the bus failure and Bus Watchdog tolerances for the in-process emulator."""
     common = dict(params_file=HARDWARE, namespace=NAMESPACE)
     return {
         "dynamixel_node": graph.start("salamander_hw", "dynamixel_node", **common,
                                       params={"port": serial_port, "autostart": True,
-                                              "max_comm_failures": EMULATOR_COMM_FAILURES}),
+                                              "max_comm_failures": EMULATOR_COMM_FAILURES,
+                                              "bus_watchdog_20ms": EMULATOR_BUS_WATCHDOG_20MS}),
         "mocap_node": graph.start("salamander_mocap", "mocap_node", **common,
                                   params={"qualisys_host": "127.0.0.1", "qualisys_port": qtm_port}),
         "tg_node": graph.start("salamander_policy", "tg_node", **common),

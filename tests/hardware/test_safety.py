@@ -134,6 +134,19 @@ def test_consecutive_comm_failures_fault() -> None:
     assert m.mode is Mode.FAULT and m.step(REST, 2.3).torque is False
 
 
+def test_expired_bus_watchdog_faults_until_reset() -> None:
+    m = running(monitor())
+    m.on_health(4, watchdog_expired=False)
+    assert m.mode is Mode.RUNNING
+    m.on_health(4, watchdog_expired=True)
+    assert m.mode is Mode.FAULT and "ID 4" in m.reason and m.step(REST, 2.3).torque is False
+    m.activate(REST, 3.0)  # ~/reset re-homes (and configure clears the servo's watchdog)
+    assert m.mode is Mode.HOMING
+    passive = monitor()
+    passive.on_health(4, watchdog_expired=True)  # torque is off anyway: nothing to stop
+    assert passive.mode is Mode.PASSIVE
+
+
 def test_config_validation() -> None:
     with pytest.raises(ValueError):
         SafetyConfig(fault_behaviour="run")
