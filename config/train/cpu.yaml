@@ -16,6 +16,8 @@
 # Tails resumed from that run's update 1750 (docs/attempts): w_1 x2 from 1800 keeps the lateral
 # speed but lets gaits 1-2 wander (cpu_w1x2.yaml); beta 3.5 / epsilon 4.2 from 1800 passes 21/22,
 # all but gait 1 at 11 deg (cpu_beta.yaml).
+# beta 3.5 alone (cpu_beta_only.yaml, one run from 0) passes gaits 1-2 again but fails the four
+# diagonals 11-14 (10.8-14.4 deg, a steady turn).
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
