@@ -127,7 +127,7 @@ class ServoHealth:
     hardware_error: int
     voltage: float  # V
     temperature: float  # deg C
-    watchdog_expired: bool = False  # Bus Watchdog reads 255: the servo stopped, goals are refused
+    watchdog_expired: bool  # Bus Watchdog reads 255: the servo stopped, goals are refused
 
     @property
     def error_text(self) -> str:
