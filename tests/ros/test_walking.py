@@ -68,6 +68,24 @@ class Scenario:
         t0, t1 = self.t[name]
         return self.states[(self.states[:, 0] >= t0 + skip) & (self.states[:, 0] <= t1)]
 
+    def not_walking_report(self, name: str, skip: float = 0.0) -> str:
+        """Why a window was not all WALK: where the TG left WALK, and what the policy sent then.
+
+        A zero phase velocity is the policy's stale-input reply; a gap in the velocities longer
+        than the TG's timeout is a policy node (or DDS) that fell silent.
+        """
+        t0, t1 = self.t[name]
+        s = self.states_in(name, skip)
+        v = self.velocities[(self.velocities[:, 0] >= t0 + skip) & (self.velocities[:, 0] <= t1)]
+        off = np.flatnonzero(np.diff(np.r_[1, (s[:, 1] == WALK).astype(int), 1]))
+        stretches = [(round(float(s[a, 0] - t0), 2), round(float(s[min(b, len(s) - 1), 0] - s[a, 0]), 2))
+                     for a, b in zip(off[::2], off[1::2], strict=True)]
+        zeros = int(np.sum(np.all(v[:, 1:] == 0.0, axis=1)))
+        gap = float(np.max(np.diff(v[:, 0]))) if len(v) > 1 else float("nan")
+        return (f"{name}: WALK in {np.mean(s[:, 1] == WALK):.3f} of {len(s)} states; not walking "
+                f"(start after window start, length) [sim s]: {stretches}; {zeros} of {len(v)} "
+                f"phase velocities zero; longest gap between them {gap:.2f} s")
+
 
 def walking(states: np.ndarray) -> bool:
     """WALK in (nearly) every phase state; nearly: with the machine loaded (two cores, RTF 3)
@@ -135,7 +153,7 @@ def run_scenario(graph: RosGraph, client: GraphClient, wall: dict) -> Scenario:
     # other (discovery on a loaded machine: up to seconds of wall time), so "poses again" here is
     # not the policy's moment; what a user relies on is that it resumes once it has them.
     client.wait(lambda: client.rec.states[-1][1] == WALK, 30.0, "walking again once poses are back")
-    t["pose back"] = (client.now(), client.wait_sim(4.0))
+    t["pose back"] = (client.now(), client.wait_sim(5.0))
     wall["resumed after poses [sim s]"] = round(t["pose back"][0] - t_poses, 2)
 
     kill(procs["policy_node"])
@@ -246,8 +264,12 @@ def test_stale_body_pose_gives_zero_velocities_then_resumes(walk):
     assert "stale inputs (body_pose " in log
     # Logged once per stale episode, not per tick (a CPU stall of mocap_node can add an episode).
     assert log.count("stale inputs") == log.count("fresh again: stacks reset, resuming"), log
-    # Resumed (the scenario waited for it, up to 30 s) and walks on from then.
-    assert walking(walk.states_in("pose back"))
+    # Resumed (the scenario waited for it, up to 30 s) and walks on from then. The first second
+    # is left out as for a restarted policy node (test_d): the mocap_node process is seconds
+    # old, and one late pose of a new process (lazy first-message work) is 0.17 s of wall time
+    # at RTF 3, a real stale episode that the node answers with a hold, as it should.
+    back = walk.states_in("pose back", skip=1.0)
+    assert walking(back), walk.not_walking_report("pose back", skip=1.0)
 
 
 def test_d_killed_policy_node_ramps_to_hold_and_a_restart_resumes(walk):
