@@ -17,7 +17,9 @@
 # speed but lets gaits 1-2 wander (cpu_w1x2.yaml); beta 3.5 / epsilon 4.2 from 1800 passes 21/22,
 # all but gait 1 at 11 deg (cpu_beta.yaml).
 # beta 3.5 alone (cpu_beta_only.yaml, one run from 0) passes gaits 1-2 again but fails the four
-# diagonals 11-14 (10.8-14.4 deg, a steady turn).
+# diagonals 11-14 (10.8-14.4 deg, a steady turn). beta 2.5 / epsilon 3.2 from 1800 with the
+# std-capped stages earlier, ending at 2,700 (cpu_mid.yaml, one run in 1 h 48 min): every
+# translational and curved gait passes, the rotational 5-6 drift 0.29-0.30 m (bar 0.25).
 # Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
