@@ -266,8 +266,9 @@ def test_stale_body_pose_gives_zero_velocities_then_resumes(walk):
     assert log.count("stale inputs") == log.count("fresh again: stacks reset, resuming"), log
     # Resumed (the scenario waited for it, up to 30 s) and walks on from then. The first second
     # is left out as for a restarted policy node (test_d): the mocap_node process is seconds
-    # old, and one late pose of a new process (lazy first-message work) is 0.17 s of wall time
-    # at RTF 3, a real stale episode that the node answers with a hold, as it should.
+    # old, a new process's first messages can be late (lazy first-message work), and the 0.5 s
+    # pose timeout is 0.17 s of wall time at RTF 3: a real stale episode, answered with a hold.
+    # (A hypothesis for the rare failure seen in session 8; the report below tells next time.)
     back = walk.states_in("pose back", skip=1.0)
     assert walking(back), walk.not_walking_report("pose back", skip=1.0)
 
