@@ -46,6 +46,7 @@ MAX_DRIFT_RATIO = 0.5  # gait 1: sideways / forward
 MAX_LATERAL_DRIFT_RATIO = 1.0  # gait 4: forward / sideways (it starts with gait 1's momentum)
 MIN_TURN = 1.0  # [rad] clockwise in 20 s, gait 5
 STAND, WALK, HOLD = 0, 1, 2  # PhaseState.MODE_*
+RESTART_SKIP = 1.0  # [s] left out after a node process is restarted (its first messages can be late)
 
 
 @dataclass
@@ -60,13 +61,16 @@ class Scenario:
     alive_after_kill: dict
     wall: dict
 
-    def poses_in(self, name: str) -> np.ndarray:
+    def _in(self, rows: np.ndarray, name: str, skip: float) -> np.ndarray:
+        """The rows (time first) of phase `name`, leaving out its first `skip` seconds."""
         t0, t1 = self.t[name]
-        return self.poses[(self.poses[:, 0] >= t0) & (self.poses[:, 0] <= t1)]
+        return rows[(rows[:, 0] >= t0 + skip) & (rows[:, 0] <= t1)]
+
+    def poses_in(self, name: str) -> np.ndarray:
+        return self._in(self.poses, name, 0.0)
 
     def states_in(self, name: str, skip: float = 0.0) -> np.ndarray:
-        t0, t1 = self.t[name]
-        return self.states[(self.states[:, 0] >= t0 + skip) & (self.states[:, 0] <= t1)]
+        return self._in(self.states, name, skip)
 
     def not_walking_report(self, name: str, skip: float = 0.0) -> str:
         """Why a window was not all WALK: where the TG left WALK, and what the policy sent then.
@@ -74,9 +78,8 @@ class Scenario:
         A zero phase velocity is the policy's stale-input reply; a gap in the velocities longer
         than the TG's timeout is a policy node (or DDS) that fell silent.
         """
-        t0, t1 = self.t[name]
-        s = self.states_in(name, skip)
-        v = self.velocities[(self.velocities[:, 0] >= t0 + skip) & (self.velocities[:, 0] <= t1)]
+        t0 = self.t[name][0]
+        s, v = self.states_in(name, skip), self._in(self.velocities, name, skip)
         off = np.flatnonzero(np.diff(np.r_[1, (s[:, 1] == WALK).astype(int), 1]))
         stretches = [(round(float(s[a, 0] - t0), 2), round(float(s[min(b, len(s) - 1), 0] - s[a, 0]), 2))
                      for a, b in zip(off[::2], off[1::2], strict=True)]
@@ -269,8 +272,8 @@ def test_stale_body_pose_gives_zero_velocities_then_resumes(walk):
     # old, a new process's first messages can be late (lazy first-message work), and the 0.5 s
     # pose timeout is 0.17 s of wall time at RTF 3: a real stale episode, answered with a hold.
     # (A hypothesis for the rare failure seen in session 8; the report below tells next time.)
-    back = walk.states_in("pose back", skip=1.0)
-    assert walking(back), walk.not_walking_report("pose back", skip=1.0)
+    back = walk.states_in("pose back", skip=RESTART_SKIP)
+    assert walking(back), walk.not_walking_report("pose back", skip=RESTART_SKIP)
 
 
 def test_d_killed_policy_node_ramps_to_hold_and_a_restart_resumes(walk):
@@ -283,7 +286,7 @@ def test_d_killed_policy_node_ramps_to_hold_and_a_restart_resumes(walk):
     ramp = omega[(omega > 0) & (omega < omega.max() - 1e-6)]
     assert len(ramp) >= 5, "omega dropped to zero without a ramp"
     assert np.all(np.diff(omega[omega.argmax():]) <= 1e-12)  # monotone down
-    assert walking(walk.states_in("resumed", skip=1.0))
+    assert walking(walk.states_in("resumed", skip=RESTART_SKIP))
     assert "gait command: gait 1" in walk.logs["policy_node_2"]
     forward, _, _ = displacement_in_start_frame(walk.poses_in("resumed"))
     assert forward > 0.05
