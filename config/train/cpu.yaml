@@ -1,5 +1,5 @@
-# One run within 2 h that meets the bar (session 10): docs/attempts/cpu_mid_tail.yaml, seed 0,
-# 2,801 updates in 1 h 54 min 59 s (6,900 s, 8.96 M control steps, 1,300 steps/s, 472 MB max
+# One run within 2 h, the bar met on the default eval seed only (session 10): cpu_mid_tail.yaml,
+# in docs/attempts/, seed 0, 2,801 updates in 1 h 54 min 59 s (6,900 s, 8.96 M control steps, 1,300 steps/s, 472 MB max
 # RSS); model_2800 passes 22 of 22 with the default eval seed, thin margins (gait 6 0.248 m,
 # gait 19 9.0 deg; docs/attempts/cpu_mid_tail_model_2800_eval.json); --seed 1: 21 of 22 (gait 5 0.305 m).
 # The paper's method scaled to a 2-core CPU machine, in stages (a curriculum, `stages` below).
