@@ -1,37 +1,34 @@
-# One run within 2 h, the bar met on the default eval seed only (session 10): cpu_mid_tail.yaml,
-# in docs/attempts/, seed 0, 2,801 updates in 1 h 54 min 59 s (6,900 s, 8.96 M control steps, 1,300 steps/s, 472 MB max
-# RSS); model_2800 passes 22 of 22 with the default eval seed, thin margins (gait 6 0.248 m,
-# gait 19 9.0 deg; docs/attempts/cpu_mid_tail_model_2800_eval.json); --seed 1: 21 of 22 (gait 5 0.305 m).
 # The paper's method scaled to a 2-core CPU machine, in stages (a curriculum, `stages` below).
-# Measured (README, Results; policies/default/training.json): the shipped policy is model_3250.pt
-# of this preset (seed 0), all 22 gaits within the success bar with the default evaluation seed
-# and with --seed 1 (solver tolerance 1e-8; trained at 1e-10); 10,467 s logged collection +
-# learning in segments, of which the first 1,500 updates ran on cores shared with other
-# trainings, and updates 2,951-3,250 ran with --num-envs 128 (6,400 transitions per update).
-# Tried, not in the preset: w_4 = 3.0 for updates 3601-4000 did not improve the bar; w_2 = 2.0
-# beyond ~3,300 updates brings back a 0.005 rad/s yaw drift on gaits 15-18.
-# Not yet within 2 h in one run: this preset as it stands (64 envs throughout, solver tolerance
-# 1e-8), one uninterrupted run on idle cores, took 1 h 54 min (10.40 M steps, 1,523 steps/s); its
-# checkpoints 3100-3250 hold every translational heading within 4.3-5.9 deg but walk the lateral
-# gaits 3-4 at 0.0186 m/s (bar 0.02; docs/attempts/cpu_one_run_model_3200_eval.json), down from
-# 0.026 at update 1500 to 0.018 at 2100, in the heavier w_4 / w_2 stages. Compressed
-# to 2,801 updates (docs/attempts/cpu_2h.yaml, 1 h 50 min at tolerance 1e-10) it failed gaits
-# 11-14 and 19-22 (13-28 deg, a 12-20 deg body-frame lean).
-# Tails resumed from that run's update 1750 (docs/attempts): w_1 x2 from 1800 keeps the lateral
-# speed but lets gaits 1-2 wander (cpu_w1x2.yaml); beta 3.5 / epsilon 4.2 from 1800 passes 21/22,
-# all but gait 1 at 11 deg (cpu_beta.yaml).
-# beta 3.5 alone (cpu_beta_only.yaml, one run from 0) passes gaits 1-2 again but fails the four
-# diagonals 11-14 (10.8-14.4 deg, a steady turn). beta 2.5 / epsilon 3.2 from 1800 with the
-# std-capped stages earlier, ending at 2,700 (cpu_mid.yaml, one run in 1 h 48 min): every
-# translational and curved gait passes, the rotational 5-6 drift 0.29-0.30 m (bar 0.25).
-# Deviations from the paper (config/train/paper.yaml) and why:
+# Measured (session 11; README, Results): one uninterrupted run,
+# `python -m salamander_train train --preset cpu --seed 0`, nothing else on the cores: 1 h 49 min
+# 32 s wall-clock (6,573 s; 6,552 s logged collection + learning), 2,801 updates, 8.96 M control
+# steps, 1,368 steps/s, 470 MB max RSS. Its last checkpoint, model_2800.pt
+# (docs/attempts/checkpoints/cpu_seed0_model_2800.pt), passes 22 of 22 gaits with the default
+# evaluation seed (worst heading gait 18 at 8.6 deg, gaits 5-6 drift 0.209 / 0.139 m), with
+# --seed 1 (8.3 deg, 0.205 / 0.209 m) and --seed 2 (9.4 deg, 0.178 / 0.225 m):
+# docs/attempts/cpu_model_2800_eval*.json. A run from 0 is deterministic: its logged losses
+# repeat those of the earlier runs of these stages update for update. Not shipped yet: it drives
+# the legs bang-bang and flips decisions near the 1 s mark, so the sim graph's path departs from
+# the training env's beyond tests/ros/test_parity.py's tolerances (phase error at 1 s 0.29-0.63
+# rad, position error up to 1.3x the tolerance, 5 runs); the shipped policy (policies/default)
+# is model_3250 of docs/attempts/cpu_segmented.yaml.
+# How the stages were found (docs/attempts/, each with its measured evaluation): the previous
+# shipped recipe (cpu_segmented.yaml) reached the bar only in segments (~2.9 h); in one run it
+# walked the lateral gaits at 0.0186 m/s. beta 2.5 / epsilon 3.2 from update 1800 keep the lateral
+# speed (cpu_mid.yaml: every translational gait passes at update 2700), but there the rotational
+# gaits 5-6 turn with two diagonal legs cycling and circle (0.29-0.30 m drift). Tails from that
+# run's model_2700 lowered the drift only with the std cap raised back to 0.5 (w_5 x10 at std 0.25
+# for 150 updates: no change; w_5 and w_6 x10 at 0.5 for 100 updates: 0.23 / 0.25 m,
+# cpu_mid_tail.yaml, 21 of 22 with --seed 1); this preset runs that tail for 300 updates, from 2501.
+# The turn still uses two legs (the other two cover 0.43-0.47 of the circle in 5 s) with less
+# axial drift. Deviations from the paper (config/train/paper.yaml) and why:
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a 42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn faster per wall-clock second"
   network: "[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update cost (shared/notes/rsl-rl.md)"
   epochs: "5 epochs instead of 20, matching the smaller batch (rsl-rl's default)"
   learning_rate: "adaptive (KL-targeted, desired_kl 0.01) from 1e-3 instead of fixed 1e-3: a fixed 1e-3 on 16x smaller batches is unstable"
-  iterations: "3,251 updates (11.4 M control steps, the last 300 with 128 envs) instead of 100,000 episodes (30 M steps): what 2 CPU cores gave in about 3 h"
-  stages: "the paper's weights for 1,500 updates, then a heavier yaw penalty (w_4) and, from 1,800, a heavier perpendicular penalty (w_2), then a capped action std with the mirror loss: at 1/6 of the paper's samples the policy walks every gait but keeps a slow yaw drift (up to 0.02 rad/s on diagonals) that the 100 s deviation angle integrates; 5 s pose stacks make that drift cost little with the paper's weights"
+  iterations: "2,801 updates (9.0 M control steps) instead of 100,000 episodes (30 M steps): what 2 CPU cores give in under 2 h"
+  stages: "the paper's weights for 1,500 updates, then a heavier yaw penalty (w_4) and, from 1,800, a heavier perpendicular penalty (w_2), with the lateral gaits' reward factors beta / epsilon raised, then a capped action std with the mirror loss, then a tail for the rotational gaits (u_move w_5 and coverage w_6 x10 at std 0.5): at 1/6 of the paper's samples the policy walks every gait but keeps a slow yaw drift (up to 0.02 rad/s on diagonals) that the 100 s deviation angle integrates; 5 s pose stacks make that drift cost little with the paper's weights"
 env:
   num_envs: 64
   threads: 2
@@ -56,7 +53,7 @@ ppo:
   desired_kl: 0.01
 runner:
   num_steps_per_env: 50
-  max_iterations: 3251
+  max_iterations: 2801
   save_interval: 50
 augmentation: true
 stages:
@@ -65,14 +62,16 @@ stages:
     reason: "yaw penalty w_4 x5 once the repertoire is learned"
   - from_iteration: 1800
     weights: [0.1, 0.3, 0.1, 1.0, 0.1, 0.01]
-    reason: "w_4 x10, perpendicular penalty w_2 x3: diagonals still drifted and walked off their heading"
-  - from_iteration: 2100
+    reward_shape: {beta: 2.5, epsilon: 3.2}
+    reason: "w_4 x10, perpendicular penalty w_2 x3: diagonals still drifted and walked off their heading; beta 2.5 / epsilon 3.2 hold the lateral speed these penalties cost and keep the diagonals' progress-to-perpendicular ratio at the paper's 1.0"
+  - from_iteration: 2000
     action_std_max: 0.5
     reason: "the entropy bonus had grown the action std to 2.6 (actions clip at 1), so training rollouts were bang-bang noise unlike the deterministic policy"
-  - from_iteration: 2400
+  - from_iteration: 2200
     action_std_max: 0.25
     mirror_loss_coeff: 1.0
     reason: "with the std capped, mirrored samples are off-policy (PPO surrogate loss 0.01 -> 0.14, measured): keep symmetry as rsl-rl's mirror loss and learn on-policy samples only"
-  - from_iteration: 3159
-    weights: [0.1, 2.0, 0.1, 1.0, 0.1, 0.01]
-    reason: "perpendicular penalty w_2 x20: the diagonal gaits walked 8 deg off psi* in their body frame (body_direction_error_deg, +-0.6 deg over rollouts), towards the faster forward/backward direction"
+  - from_iteration: 2501
+    weights: [0.1, 0.3, 0.1, 1.0, 1.0, 0.1]
+    action_std_max: 0.5
+    reason: "gaits 5-6 circle (two legs cycle, two oscillate): u_move w_5 x10 penalises their translation (0 for every command with |v*| = 1) and coverage w_6 x10 rewards the two idle legs for cycling; std 0.5 so that the idle legs explore"

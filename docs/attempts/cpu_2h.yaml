@@ -1,11 +1,11 @@
-# Attempt, measured, NOT a working preset: config/train/cpu.yaml's curriculum compressed to fit
+# Attempt, measured, NOT a working preset: cpu_segmented.yaml's curriculum compressed to fit
 # 2 h on 2 cores (w_4 and w_2 stages merged, every stage earlier, 2,801 updates at 64 envs).
 # `python -m salamander_train train --preset docs/attempts/cpu_2h.yaml --seed 0 --run-dir runs/cpu_2h`
 # ran uninterrupted on idle cores (solver tolerance 1e-10 then): 1 h 49 min 37 s wall-clock,
 # 8,963,200 control steps, 1,364 steps/s, 471 MB max RSS. Full default-seed eval of checkpoints
 # 2600-2800: each fails gaits 11-14 and 19-22 (deviation 13-28 deg): they walk 12-20 deg off psi*
 # in their body frame (body_direction_error_deg), and 250 updates of w_2 = 2.0 do not lower that.
-# Deviations from the paper and their reasons: the notes of config/train/cpu.yaml.
+# Deviations from the paper and their reasons: the notes of cpu_segmented.yaml.
 env:
   num_envs: 64
   threads: 2

@@ -1,4 +1,4 @@
-# Attempt (session 7): config/train/cpu.yaml with the lateral boost beta 1.5 -> 3.5 and the
+# Attempt (session 7): cpu_segmented.yaml with the lateral boost beta 1.5 -> 3.5 and the
 # perpendicular factor epsilon 2.2 -> 4.2 from update 1800 on. Doubling w_1 instead (cpu_w1x2.yaml)
 # held the lateral gaits at 0.0227 m/s but let gaits 1-2 wander in yaw (12-16 deg): w_1 : w_4 is
 # one ratio for every gait. beta only lifts commands with v*_y (lateral x1.8, diagonal x1.68),

@@ -1,4 +1,4 @@
-# Attempt (session 8): config/train/cpu.yaml with the lateral boost beta 1.5 -> 3.5 from update
+# Attempt (session 8): cpu_segmented.yaml with the lateral boost beta 1.5 -> 3.5 from update
 # 1800 on, epsilon kept at 2.2. cpu_beta.yaml (beta 3.5 and epsilon 4.2) passed every lateral,
 # diagonal, rotational and curved gait but gait 1 wandered in yaw (11-12 deg): epsilon also lifts
 # the forward gaits' perpendicular penalty (zeta + epsilon |v*_x|: 2.7 -> 4.7), and cpu_w1x2.yaml

@@ -1,4 +1,4 @@
-# Attempt (session 7): config/train/cpu.yaml with the progress reward w_1 doubled from update
+# Attempt (session 7): cpu_segmented.yaml with the progress reward w_1 doubled from update
 # 1800 on, to hold the lateral gaits' speed that the heavier w_4 / w_2 stages cost in the
 # session-6 one-run measurement (0.026 m/s at 1500 -> 0.0186 at 3250, bar 0.02). Rotational
 # gaits see the same reward as before (r_toward is 0 when the command has no translation).
