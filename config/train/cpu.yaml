@@ -74,4 +74,4 @@ stages:
   - from_iteration: 2501
     weights: [0.1, 0.3, 0.1, 1.0, 1.0, 0.1]
     action_std_max: 0.5
-    reason: "gaits 5-6 circle (two legs cycle, two oscillate): u_move w_5 x10 penalises their translation (0 for every command with |v*| = 1) and coverage w_6 x10 rewards the two idle legs for cycling; std 0.5 so that the idle legs explore"
+    reason: "gaits 5-6 circle (two legs cycle, two oscillate): u_move w_5 x10 penalises their translation (0 for every command with |v*| = 1) and coverage w_6 x10 rewards the two idle legs for cycling; std 0.5 so that they explore (measured at 2800: they still oscillate, coverage 0.43-0.47; the drift fell with the axial speed)"
