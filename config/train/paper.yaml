@@ -1,8 +1,10 @@
 # The paper's Table "Hyperparameter settings", exactly. Meant for a GPU learner (--device cuda);
-# on 2 CPU cores one update takes minutes (shared/notes/rsl-rl.md).
+# on 2 CPU cores one update takes minutes (docs/TRAINING.md).
 notes:
   batch: "140 envs x 300 steps = 42,000 transitions per update (the paper's batch size)"
   iterations: "100,000 training episodes / 140 envs, rounded up: 715 updates"
+  distribution: "Beta on [-1, 1] (rsl-rl-lib's BetaDistribution): the paper bounds omega to [-pi/2, pi/2] and keeps the entropy bonus 0.01; a Gaussian clipped at the bound lets that bonus grow the std without limit (docs/TRAINING.md)"
+  value_network: "separate actor and critic MLPs of the same widths: the paper's value network shares the policy's backbone, but rsl-rl-lib 5.5's runner builds the actor and the critic as two independent models and its PPO optimises chain(actor, critic) parameters, so a shared trunk would be a change to the learner, not to its configuration (docs/TRAINING.md)"
 env:
   num_envs: 140
   threads: 2
@@ -12,7 +14,7 @@ env:
 network:
   hidden_dims: [1024, 512, 256]
   activation: elu
-  init_std: 1.0
+  distribution: beta
 ppo:
   num_learning_epochs: 20
   num_mini_batches: 4

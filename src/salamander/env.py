@@ -68,7 +68,7 @@ class SalamanderEnv(VecEnv):
         self.rng = np.random.default_rng(seed)
         self.sampler = EpisodeSampler(cfg.num_envs, self.rng, gaits)
         self.gait = np.zeros(cfg.num_envs, dtype=np.int64)
-        self.set_reward(cfg.reward)
+        self.reward = self._training_reward(cfg)
         self.episode_length_buf = torch.zeros(cfg.num_envs, dtype=torch.long)
         self._episode_sums = {k: np.zeros(cfg.num_envs) for k in (*TERMS, "total", "no_coverage")}
         obs_matrix = (symmetry.observation_matrix if cfg.action_space == "phase"
@@ -81,16 +81,17 @@ class SalamanderEnv(VecEnv):
                                              dtype=torch.float32)
         self.reset_envs(np.arange(cfg.num_envs))
 
-    def set_reward(self, reward: RewardConfig) -> None:
-        """Train on these factors and weights w_1..w_6 from now on (a preset's reward stage); the
-        coverage ablation and the joint-space baseline keep w_6 = 0 whatever the stage says.
+    @staticmethod
+    def _training_reward(cfg: EnvConfig) -> RewardConfig:
+        """The paper's reward with the configured weights; the coverage ablation and the
+        joint-space baseline train with w_6 = 0.
         """
-        if (problem := weights_length_problem(reward.weights)) is not None:
+        if (problem := weights_length_problem(cfg.reward.weights)) is not None:
             raise ValueError(f"reward weights: {problem}")
-        weights = [float(w) for w in reward.weights]
-        if not self.cfg.coverage_reward or self.cfg.action_space == "joint":
+        weights = [float(w) for w in cfg.reward.weights]
+        if not cfg.coverage_reward or cfg.action_space == "joint":
             weights[TERMS.index("coverage")] = 0.0
-        self.reward = replace(reward, weights=weights)
+        return replace(cfg.reward, weights=weights)
 
     def reset_envs(self, ids: np.ndarray) -> None:
         """New episodes for robots `ids`: sampled phases and command, settled rest posture."""

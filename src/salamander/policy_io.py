@@ -3,7 +3,12 @@
 A policy directory holds `policy.pt` (the deterministic actor's weights as a plain tensor state
 dict, loaded with `weights_only=True`, so no pickled code ever runs) and `policy.json` (what a
 deployment must agree with: joint and phase order, control period, action map, stack length,
-observation layout, network shape). The loader refuses anything that does not match this build.
+observation layout, network shape, action distribution). The loader refuses anything that does
+not match this build.
+
+The deterministic action is the action distribution's own: the network output for a Gaussian,
+the mean (alpha / (alpha + beta), rescaled to [-1, 1]) for a Beta, computed by rsl-rl-lib's
+module for it, so deployment and training agree on what the policy means.
 """
 
 import json
@@ -14,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import torch
 from rsl_rl.modules import MLP
+from rsl_rl.modules.distribution import BetaDistribution
 
 import salamander.constants as C  # noqa: N812 - short alias for many constants
 
@@ -21,6 +27,12 @@ FORMAT = "salamander-policy"
 VERSION = 1
 WEIGHTS_FILE = "policy.pt"
 METADATA_FILE = "policy.json"
+
+
+GAUSSIAN = {"class_name": "GaussianDistribution"}
+BETA = {"class_name": "BetaDistribution", "action_range": [-1.0, 1.0]}
+DISTRIBUTIONS: tuple[dict, ...] = (GAUSSIAN, BETA)
+"""The action distributions a policy file may name; files without the field are Gaussian."""
 
 
 class PolicyFileError(RuntimeError):
@@ -75,19 +87,52 @@ def _hidden_dims(state: dict[str, torch.Tensor]) -> tuple[int, int, list[int]]:
     return weights[0].shape[1], weights[-1].shape[0], [w.shape[0] for w in weights[:-1]]
 
 
+def checkpoint_distribution(ckpt: dict, source: str | Path) -> dict:
+    """The actor's action distribution, read from its weights: a Gaussian's network outputs the
+    action itself (one output per phase or joint; its std is a separate parameter), a Beta's
+    outputs alpha and beta heads, twice as many, and it has no std parameter.
+    """
+    actor = ckpt["actor_state_dict"]
+    _, out_dim, _ = _hidden_dims(actor_mlp_state(ckpt))
+    has_std = any(k in actor for k in ("distribution.std_param", "distribution.log_std_param"))
+    if has_std or out_dim in (C.ACTION_DIM, C.NUM_JOINTS):
+        return GAUSSIAN
+    if out_dim in (2 * C.ACTION_DIM, 2 * C.NUM_JOINTS):
+        return BETA
+    raise PolicyFileError(f"{source}: actor has neither a Gaussian std nor Beta heads "
+                          f"(output width {out_dim})")
+
+
+def _net(meta: dict) -> torch.nn.Module:
+    """The deterministic actor that `meta` describes: MLP, then the distribution's mean."""
+    net_meta = meta["network"]
+    if meta.get("distribution", GAUSSIAN) == BETA:
+        mlp = MLP(net_meta["obs_dim"], [2, net_meta["action_dim"]], net_meta["hidden_dims"],
+                  net_meta["activation"])
+        head = BetaDistribution(net_meta["action_dim"], tuple(BETA["action_range"]))
+        return torch.nn.Sequential(mlp, head.as_deterministic_output_module())
+    return MLP(net_meta["obs_dim"], net_meta["action_dim"], net_meta["hidden_dims"],
+               net_meta["activation"])
+
+
 def export_policy(ckpt_path: str | Path, out_dir: str | Path, action_space: str,
                   activation: str = "elu") -> Path:
     """Write policy.pt and policy.json for the checkpoint; all-or-nothing (temp files + rename)."""
     ckpt = load_checkpoint(ckpt_path)
     state = actor_mlp_state(ckpt)
-    obs_dim, act_dim, hidden = _hidden_dims(state)
+    obs_dim, out_dim, hidden = _hidden_dims(state)
+    distribution = checkpoint_distribution(ckpt, ckpt_path)
+    act_dim = out_dim // 2 if distribution == BETA else out_dim
     meta = expected_metadata(action_space)
     if sum(w for _, w in meta["observation_layout"]) != obs_dim:
         raise PolicyFileError(f"{ckpt_path}: actor input {obs_dim} does not fit the "
                               f"{action_space} observation layout")
     meta.update({"network": {"obs_dim": obs_dim, "action_dim": act_dim, "hidden_dims": hidden,
                              "activation": activation},
+                 "distribution": distribution,
                  "source_checkpoint": Path(ckpt_path).name, "iteration": int(ckpt.get("iter", -1))})
+    if distribution == BETA:  # the deterministic net is Sequential(MLP, mean): keys "0.<layer>"
+        state = {f"0.{k}": v for k, v in state.items()}
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     tmp_w, tmp_m = out / (WEIGHTS_FILE + ".tmp"), out / (METADATA_FILE + ".tmp")
@@ -144,11 +189,11 @@ def load_policy(path: str | Path) -> Policy:
     if meta.get("action_space") not in ("phase", "joint"):
         raise PolicyFileError(f"{meta_path}: unknown action_space {meta.get('action_space')!r}")
     _compare(meta, expected_metadata(meta["action_space"]), meta_path)
+    if meta.get("distribution", GAUSSIAN) not in DISTRIBUTIONS:
+        raise PolicyFileError(f"{meta_path}: unknown action distribution {meta['distribution']!r}")
     try:
         state = torch.load(weights_path, map_location="cpu", weights_only=True)
-        net_meta = meta["network"]
-        net = MLP(net_meta["obs_dim"], net_meta["action_dim"], net_meta["hidden_dims"],
-                  net_meta["activation"])
+        net = _net(meta)
         net.load_state_dict(state)
     except Exception as err:
         raise PolicyFileError(f"{weights_path}: cannot load policy weights ({err.__class__.__name__}: "

@@ -4,7 +4,7 @@ All terms read the command [v*_x, v*_y, omega*], the pose change (dx, dy, dpsi) 
 stack and the leg coverages; they are batched over robots.
 """
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,13 +27,9 @@ class RewardConfig:
             yield "weights", problem
 
 
-SHAPE_PARAMS: tuple[str, ...] = tuple(f.name for f in fields(RewardConfig) if f.name != "weights")
-"""The per-command factors (alpha, beta, zeta, epsilon, delta) a training stage may replace."""
-
-
 def weights_length_problem(weights: list[float]) -> str | None:
     """What is wrong with a w_1..w_6 list's length (None: nothing); one rule for every place
-    that takes reward weights (the env config, a preset's stages, the env at run time).
+    that takes reward weights (the env config and the env at run time).
     """
     if len(weights) != len(TERMS):
         return f"needs {len(TERMS)} entries ({', '.join(TERMS)}), got {len(weights)}"

@@ -34,7 +34,8 @@ def _train(args: argparse.Namespace) -> None:
     variant += "_nocov" if args.no_coverage else ""
     variant += "_noaug" if args.no_augmentation else ""
     run_dir = Path(args.run_dir or f"runs/{args.preset}_{variant}_seed{args.seed}")
-    final = train(cfg, run_dir, args.seed, args.resume, args.device, args.iterations)
+    final = train(cfg, run_dir, args.seed, args.resume, args.device, args.iterations,
+                  preset=args.preset)
     print(final)
 
 

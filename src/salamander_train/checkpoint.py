@@ -21,6 +21,7 @@ from salamander.policy_io import (
     load_checkpoint,
     load_policy,
 )
+from salamander_train.training_record import write_training_record
 
 ACTION_SPACES: tuple[str, ...] = ("phase", "joint")
 
@@ -58,10 +59,15 @@ def run_activation(ckpt_path: Path) -> str:
 
 
 def export_checkpoint(ckpt_path: str | Path, out_dir: str | Path) -> Path:
-    """Export a training checkpoint with its detected action space; nothing written on error."""
+    """Export a training checkpoint with its detected action space, and its run's training
+    record (training.json) where it has one; nothing written on error.
+    """
     ckpt_path = Path(ckpt_path)
-    space = checkpoint_action_space(load_checkpoint(ckpt_path), ckpt_path)
-    return export_policy(ckpt_path, out_dir, space, activation=run_activation(ckpt_path))
+    ckpt = load_checkpoint(ckpt_path)
+    space = checkpoint_action_space(ckpt, ckpt_path)
+    out = export_policy(ckpt_path, out_dir, space, activation=run_activation(ckpt_path))
+    write_training_record(ckpt_path, int(ckpt.get("iter", -1)), out)
+    return out
 
 
 def is_policy_dir(path: Path) -> bool:

@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 
-from salamander.constants import GAIT_PERIOD
+from salamander.constants import BODY_PARTS, GAIT_PERIOD, LEGS
 from salamander.gaits import GAITS
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
@@ -77,6 +77,37 @@ def summarize(command: Command, rollouts: Rollouts, robots: slice, window_s: flo
         "speed_mps": metrics.mean_std(metrics.speed_mps(pose, duration)),
         "yaw_rate_rps": metrics.mean_std(metrics.yaw_rate_rps(pose, duration)),
         "progress_m": metrics.mean_std(metrics.progress_m(pose, heading)) if command.translates else None,
+        **gait_quality(command, rollouts, robots),
+    }
+
+
+TROT_GAITS = (1, 2)
+"""Forward and backward: the gaits whose leg phase differences eval reports (a trot in the paper)."""
+
+
+def gait_quality(command: Command, rollouts: Rollouts, robots: slice) -> dict:
+    """How the legs move: coverage over the last T*, net cycles and reversals per second over the
+    rollout's second half, and for forward/backward the LF-RH and LF-RF phase differences.
+    Null for a joint-space policy, which has no phases.
+    """
+    keys = ("leg_coverage", "leg_cycles_per_s", "leg_reversals_per_s", "phase_difference_rad")
+    if rollouts.phase is None:
+        return dict.fromkeys(keys)
+    phase, omega = rollouts.phase[robots], rollouts.omega[robots]
+
+    def per_part(values: np.ndarray, names: tuple[str, ...]) -> dict:
+        return {name: metrics.mean_std(values[:, i]) for i, name in enumerate(names)}
+
+    window = steps_for(GAIT_PERIOD, rollouts.dt)  # samples, as the controller's phase stack
+    lf, lh, rf, rh = (BODY_PARTS.index(p) for p in LEGS)
+    return {
+        "leg_coverage": per_part(metrics.leg_coverage(phase, window), LEGS),
+        "leg_cycles_per_s": per_part(metrics.cycles_per_s(omega), BODY_PARTS),
+        "leg_reversals_per_s": per_part(metrics.reversals_per_s(omega, rollouts.dt), LEGS),
+        "phase_difference_rad": ({
+            "LF-RH": metrics.circular_mean_std(metrics.phase_difference_rad(phase, lf, rh)),
+            "LF-RF": metrics.circular_mean_std(metrics.phase_difference_rad(phase, lf, rf)),
+        } if command.gait in TROT_GAITS else None),
     }
 
 
@@ -105,19 +136,28 @@ def _cell(metric: dict | None, digits: int) -> str:
     return f"{metric['mean']:.{digits}f} ± {metric['std']:.{digits}f}"
 
 
+def _extreme(per_leg: dict | None, pick) -> str:
+    """The smallest or largest per-leg mean, with its leg (e.g. `0.91 RH`)."""
+    if per_leg is None:
+        return "-"
+    leg = pick(per_leg, key=lambda k: per_leg[k]["mean"])
+    return f"{per_leg[leg]['mean']:.2f} {leg}"
+
+
 def markdown(doc: dict) -> str:
     """The JSON's per-gait metrics and verdicts as a Markdown table."""
     verdict = {g["gait"]: ("pass" if g["passed"] else "FAIL") for g in doc["success"]["gaits"]}
     window = doc["cumulative_reward_window_s"]
     head = ["gait", "name", "category", "dev. angle [deg]", "at start instant [deg]", "body dir. error [deg]",
             "dev. dist. [m]", f"cum. reward ({window:g} s)", "speed [m/s]", "yaw rate [rad/s]",
-            "progress [m]", "bar"]
+            "progress [m]", "min leg cov.", "max rev. [1/s]", "bar"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for g in doc["gaits"]:
         cells = [str(g["gait"]), g["name"], g["category"], _cell(g["deviation_angle_deg"], 2),
                  _cell(g["deviation_angle_instant_deg"], 2), _cell(g["body_direction_error_deg"], 2),
                  _cell(g["deviation_distance_m"], 3), _cell(g["cumulative_reward"], 2),
                  _cell(g["speed_mps"], 4), _cell(g["yaw_rate_rps"], 4), _cell(g["progress_m"], 3),
+                 _extreme(g["leg_coverage"], min), _extreme(g["leg_reversals_per_s"], max),
                  verdict.get(g["gait"], "-")]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows)

@@ -11,7 +11,6 @@ temporary sibling and renamed into place, so a failure leaves no half record beh
 import dataclasses
 import json
 import shutil
-import subprocess
 import time
 from datetime import UTC, datetime
 from pathlib import Path
@@ -28,6 +27,7 @@ from salamander_train.checkpoint import export_checkpoint, load_any
 from salamander_train.equivariance import equivariance_error, representations
 from salamander_train.evaluate import evaluate, rounded
 from salamander_train.presets import PRESET_DIR, load_preset
+from salamander_train.provenance import code_commit
 from salamander_train.rollout import Command, Rollouts, rollout, rollout_sequence
 from salamander_train.tb_scalars import Series, read_all_scalars
 from salamander_train.train import latest_checkpoint
@@ -105,15 +105,6 @@ def _sessions(run_dir: Path) -> list[dict]:
     if not path.is_file():
         return []
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
-
-
-def _code_commit() -> str | None:
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10,
-                             cwd=Path(__file__).resolve().parent)
-        return out.stdout.strip() or None
-    except (OSError, subprocess.SubprocessError):
-        return None
 
 
 def _figure_arrays(figs: Rollouts, seq: Rollouts) -> dict[str, np.ndarray]:
@@ -216,7 +207,7 @@ def _manifest(method: str, mismatch: dict, cfg: dict, run: dict, protocol: Proto
                                           if st["from_iteration"] <= run["iteration"]]},
         "protocol": dataclasses.asdict(protocol),
         "recorded_at": datetime.now(UTC).isoformat(timespec="seconds"),
-        "code_commit": _code_commit(),
+        "code_commit": code_commit(),
     }
 
 

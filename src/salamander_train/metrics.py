@@ -7,6 +7,8 @@ rollout, where the command psi* is defined.
 
 import numpy as np
 
+from salamander.constants import NUM_LEGS
+from salamander.coverage import phase_coverage
 from salamander.pose import pose_change, wrap_angle
 
 
@@ -82,10 +84,8 @@ def body_direction_error_deg(pose: np.ndarray, heading: float, settled_fraction:
     included) and a gait that walks off psi* relative to the body. This separates the second: a
     steady bias here cannot average out over rollouts, while heading wander does.
     """
-    if not 0.0 < settled_fraction <= 1.0:
-        raise ValueError(f"settled_fraction must be in (0, 1], got {settled_fraction}")
     steps = body_frame_steps(pose)
-    start = steps.shape[1] - max(1, round(settled_fraction * steps.shape[1]))
+    start = settled_start(steps.shape[1], settled_fraction)
     return signed_angle_deg(steps[:, start:].sum(axis=1), heading)
 
 
@@ -115,9 +115,70 @@ def circular_span(phase: np.ndarray) -> np.ndarray:
     """Smallest arc [rad] holding every sample of each phase; phase (T, K) -> (K,).
 
     The paper judges coverage by the range a leg phase sweeps (Fig. "cov": about 2 pi with the
-    coverage reward, under 0.5 pi without). On a circle that range is 2 pi minus the widest gap
-    between neighbouring samples, so a phase that keeps rotating spans ~2 pi however it wraps.
+    coverage reward, under 0.5 pi without): 2 pi times the core's phase coverage.
     """
-    p = np.sort(np.mod(np.asarray(phase, dtype=float), 2.0 * np.pi), axis=0)
-    gaps = np.diff(p, axis=0, append=p[:1] + 2.0 * np.pi)
-    return 2.0 * np.pi - gaps.max(axis=0)
+    return 2.0 * np.pi * phase_coverage(np.asarray(phase, dtype=float).T)
+
+
+def settled_start(steps: int, settled_fraction: float) -> int:
+    """First index of the last `settled_fraction` of `steps` samples (at least one sample)."""
+    if not 0.0 < settled_fraction <= 1.0:
+        raise ValueError(f"settled_fraction must be in (0, 1], got {settled_fraction}")
+    return steps - max(1, round(settled_fraction * steps))
+
+
+def leg_coverage(phase: np.ndarray, window: int) -> np.ndarray:
+    """(N, 4) per-leg phase coverage over the last `window` phase samples; phase (N, T+1, 5).
+
+    The controller's own coverage (the observation and r_coverage) over the same length T*, so a
+    leg that sweeps its circle once per window reads ~1 and one that oscillates over an arc reads
+    the arc's share of 2 pi.
+    """
+    if window < 2:
+        raise ValueError(f"coverage window must hold >= 2 samples, got {window}")
+    return phase_coverage(np.asarray(phase)[:, -window:, :NUM_LEGS].transpose(0, 2, 1))
+
+
+def cycles_per_s(omega: np.ndarray, settled_fraction: float = 0.5) -> np.ndarray:
+    """(N, 5) net phase cycles per second of every body part over the settled part of the
+    rollout; omega (N, T, 5) applied phase velocities [rad/s]. Signed: negative runs backwards.
+    """
+    omega = np.asarray(omega, dtype=float)
+    return omega[:, settled_start(omega.shape[1], settled_fraction):].mean(axis=1) / (2.0 * np.pi)
+
+
+def reversals_per_s(omega: np.ndarray, dt: float, settled_fraction: float = 0.5) -> np.ndarray:
+    """(N, 4) sign changes of each leg's phase velocity per second over the settled part.
+
+    Steps with omega exactly 0 (a held phase) carry no sign: a hold between two steps of the same
+    sign is not a reversal. A leg that sweeps its circle reads 0; a +-omega_max chatter reads up
+    to one per control step.
+    """
+    omega = np.asarray(omega, dtype=float)
+    window = omega[:, settled_start(omega.shape[1], settled_fraction):, :NUM_LEGS]
+    signs = np.sign(window).transpose(0, 2, 1).reshape(-1, window.shape[1])
+    counts = np.array([np.count_nonzero(np.diff(s[s != 0.0])) for s in signs])
+    return counts.reshape(window.shape[0], NUM_LEGS) / (window.shape[1] * dt)
+
+
+def phase_difference_rad(phase: np.ndarray, first: int, second: int,
+                         settled_fraction: float = 0.5) -> np.ndarray:
+    """(N,) circular mean of phi_first - phi_second over the settled part, in (-pi, pi].
+
+    A trot has LF - RH = 0 (diagonal legs together) and LF - RF = +-pi (bilateral legs opposite).
+    """
+    phase = np.asarray(phase, dtype=float)
+    window = phase[:, settled_start(phase.shape[1], settled_fraction):]
+    diff = window[..., first] - window[..., second]
+    return np.arctan2(np.sin(diff).mean(axis=1), np.cos(diff).mean(axis=1))
+
+
+def circular_mean_std(angles: np.ndarray) -> dict[str, float]:
+    """{"mean", "std"} of angles over episodes: circular mean in (-pi, pi] and circular std
+    sqrt(-2 ln R) [rad], so that values either side of +-pi average to +-pi, not to 0.
+    """
+    a = np.asarray(angles, dtype=float)
+    s, c = np.sin(a).mean(), np.cos(a).mean()
+    length = min(1.0, float(np.hypot(s, c)))
+    return {"mean": float(np.arctan2(s, c)),
+            "std": float(np.sqrt(-2.0 * np.log(length))) if length > 0 else float("inf")}

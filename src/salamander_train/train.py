@@ -7,7 +7,7 @@ import re
 import signal
 import sys
 import time
-from collections.abc import Callable
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +19,7 @@ from tqdm import tqdm
 from salamander.env import SalamanderEnv
 from salamander.robot import load_robot_config
 from salamander_train.presets import TrainConfig
+from salamander_train.provenance import code_commit, code_dirty
 
 
 def runner_config(cfg: TrainConfig) -> dict:
@@ -33,8 +34,7 @@ def runner_config(cfg: TrainConfig) -> dict:
         "logger": "tensorboard",
         "actor": {"class_name": "MLPModel", "hidden_dims": list(net.hidden_dims),
                   "activation": net.activation, "obs_normalization": False,
-                  "distribution_cfg": {"class_name": "GaussianDistribution",
-                                       "init_std": net.init_std}},
+                  "distribution_cfg": net.distribution_cfg()},
         "critic": {"class_name": "MLPModel", "hidden_dims": list(net.hidden_dims),
                    "activation": net.activation, "obs_normalization": False},
         "algorithm": {"class_name": "PPO", **dataclasses.asdict(cfg.ppo),
@@ -59,9 +59,8 @@ def _zero_output_bias(runner: OnPolicyRunner) -> None:
 class _Progress:
     """One live line: iteration, steps/s, mean episode reward, ETA (rsl-rl's own block -> log)."""
 
-    def __init__(self, runner: OnPolicyRunner, start: int, total: int, steps_per_it: int,
-                 next_iteration: Callable[[int], None]):
-        self.runner, self.steps_per_it, self.next_iteration = runner, steps_per_it, next_iteration
+    def __init__(self, runner: OnPolicyRunner, start: int, total: int, steps_per_it: int):
+        self.runner, self.steps_per_it = runner, steps_per_it
         self.bar = tqdm(total=total, initial=start, unit="it", file=sys.stderr,
                         dynamic_ncols=True, desc="train")
         self._log = runner.logger.log
@@ -74,29 +73,6 @@ class _Progress:
         sps = self.steps_per_it / max(kw["collect_time"] + kw["learn_time"], 1e-9)
         self.bar.set_postfix_str(f"steps/s {sps:,.0f} reward {mean:.2f}")
         self.bar.update(1)
-        self.next_iteration(self.bar.n)
-
-
-def _cap_action_std(runner: OnPolicyRunner, cap: float | None) -> None:
-    """Clamp the actor's Gaussian std at `cap` (None: no cap) through its own std_range.
-
-    The learnable std keeps its value; the clamp decides what is sampled and what PPO's ratio and
-    entropy see, so lifting the cap later gives the old std back.
-    """
-    dist = runner.alg.actor.distribution
-    upper = 1e6 if cap is None else float(cap)
-    dist.std_range[1] = upper
-    dist.log_std_range[1] = float(np.log(upper))
-
-
-def _set_symmetry_mode(runner: OnPolicyRunner, mirror_loss_coeff: float | None) -> None:
-    """Augmentation (None) or mirror loss with this weight; a run without symmetry stays without."""
-    symmetry = runner.alg.symmetry
-    if symmetry is None:
-        return
-    symmetry.use_data_augmentation = mirror_loss_coeff is None
-    symmetry.use_mirror_loss = mirror_loss_coeff is not None
-    symmetry.mirror_loss_coeff = 0.0 if mirror_loss_coeff is None else float(mirror_loss_coeff)
 
 
 def _raise_interrupt(signum, frame) -> None:
@@ -104,8 +80,12 @@ def _raise_interrupt(signum, frame) -> None:
 
 
 def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
-          iterations: int | None = None) -> Path:
-    """Train (or continue) a run in `run_dir`; returns the final checkpoint path."""
+          iterations: int | None = None, preset: str | None = None) -> Path:
+    """Train (or continue) a run in `run_dir`; returns the final checkpoint path.
+
+    `preset` (the name or file it was loaded from) and the code's commit go into the run's
+    records, so an exported policy can say what trained it.
+    """
     run_dir.mkdir(parents=True, exist_ok=True)
     checkpoint = latest_checkpoint(run_dir) if resume else None
     if resume and checkpoint is None:
@@ -115,8 +95,8 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
     torch.manual_seed(seed)
     np.random.seed(seed)
     robot_cfg = load_robot_config()
-    resolved = {"train": dataclasses.asdict(cfg), "robot": dataclasses.asdict(robot_cfg),
-                "seed": seed, "device": device}
+    resolved = {"preset": preset, "train": dataclasses.asdict(cfg),
+                "robot": dataclasses.asdict(robot_cfg), "seed": seed, "device": device}
     (run_dir / "config.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
     env = SalamanderEnv(cfg.env, robot_cfg, seed=seed)
     rcfg = runner_config(cfg)
@@ -133,15 +113,9 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         total = iterations if iterations is not None else cfg.runner.max_iterations
         remaining = max(total - start, 0)
         steps_per_it = cfg.env.num_envs * cfg.runner.num_steps_per_env
-
-        def next_iteration(iteration: int) -> None:
-            env.set_reward(cfg.reward_config(iteration))
-            _cap_action_std(runner, cfg.action_std_max(iteration))
-            _set_symmetry_mode(runner, cfg.mirror_loss_coeff(iteration))
-
-        next_iteration(start)
-        progress = _Progress(runner, start, total, steps_per_it, next_iteration)
+        progress = _Progress(runner, start, total, steps_per_it)
         t0 = time.time()
+        started_at = datetime.now(UTC).isoformat(timespec="seconds")
         interrupted = False
         previous = signal.signal(signal.SIGTERM, _raise_interrupt)
         try:
@@ -161,7 +135,9 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
     done = progress.bar.n - start
     summary = {"iterations": progress.bar.n, "interrupted": interrupted,
                "env_steps_this_session": done * steps_per_it,
-               "wall_clock_s_this_session": round(elapsed, 1), "checkpoint": final.name}
+               "wall_clock_s_this_session": round(elapsed, 1), "checkpoint": final.name,
+               "started_at": started_at, "preset": preset, "code_commit": code_commit(),
+               "code_dirty": code_dirty()}
     with open(run_dir / "sessions.jsonl", "a") as f:
         f.write(json.dumps(summary) + "\n")
     env.close()

@@ -1,0 +1,76 @@
+"""`training.json`: what trained an exported policy, read from its run directory.
+
+A run directory holds the resolved configuration (`config.yaml`: preset, seed, settings), one
+line per training session (`sessions.jsonl`: start time, wall-clock, control steps, code commit)
+and rsl-rl's per-iteration log (`train.log`: collection and learning time of every update).
+`export` condenses them for the exported checkpoint, so a shipped policy states its preset, the
+commit of the code that trained it, the wall-clock to its checkpoint and its control steps.
+"""
+
+import json
+import re
+import statistics
+from datetime import datetime
+from pathlib import Path
+
+import yaml
+
+from salamander_train.files import atomic_write_text
+
+FILE = "training.json"
+_BLOCK = re.compile(r"Learning iteration (\d+)/\d+.*?Collection time:\s*([\d.]+)s.*?"
+                    r"Learning time:\s*([\d.]+)s", re.S)
+
+
+def update_times(log_text: str) -> dict[int, tuple[float, float]]:
+    """Per iteration, (collection, learning) seconds from rsl-rl's console blocks."""
+    return {int(it): (float(c), float(learn)) for it, c, learn in _BLOCK.findall(log_text)}
+
+
+def training_record(ckpt_path: str | Path, iteration: int) -> dict | None:
+    """The record of checkpoint `ckpt_path` (saved after update `iteration`); None when the
+    checkpoint does not sit in a run directory written by `train`.
+    """
+    run = Path(ckpt_path).resolve().parent
+    try:
+        cfg = yaml.safe_load((run / "config.yaml").read_text())
+        sessions = [json.loads(line) for line in (run / "sessions.jsonl").read_text().splitlines()
+                    if line.strip()]
+    except (OSError, yaml.YAMLError, json.JSONDecodeError):
+        return None
+    if not isinstance(cfg, dict) or "train" not in cfg or not sessions:
+        return None
+    t = cfg["train"]
+    steps_per_update = t["env"]["num_envs"] * t["runner"]["num_steps_per_env"]
+    record = {
+        "preset": cfg.get("preset"),
+        "seed": cfg.get("seed"),
+        "checkpoint": Path(ckpt_path).name,
+        "iteration": iteration,
+        "updates": iteration + 1,
+        "control_steps": (iteration + 1) * steps_per_update,
+        "code_commits": sorted({s["code_commit"] for s in sessions if s.get("code_commit")}),
+        "code_dirty": any(s.get("code_dirty") for s in sessions),
+        "sessions": sessions,
+    }
+    if len(sessions) == 1 and sessions[0].get("started_at"):
+        start = datetime.fromisoformat(sessions[0]["started_at"]).timestamp()
+        record["wall_clock_to_checkpoint_s"] = round(Path(ckpt_path).stat().st_mtime - start, 1)
+    try:
+        times = update_times((run / "train.log").read_text())
+    except OSError:
+        times = {}
+    done = [times[i] for i in range(iteration + 1) if i in times]
+    if done:
+        record["update_time_s"] = {"collection_median": round(statistics.median(c for c, _ in done), 3),
+                                   "learning_median": round(statistics.median(lr for _, lr in done), 3),
+                                   "collect_plus_learn_total": round(sum(c + lr for c, lr in done), 1)}
+    return record
+
+
+def write_training_record(ckpt_path: str | Path, iteration: int, out_dir: str | Path) -> Path | None:
+    """Write `training.json` into `out_dir` when the checkpoint has a run record."""
+    record = training_record(ckpt_path, iteration)
+    if record is None:
+        return None
+    return atomic_write_text(Path(out_dir) / FILE, json.dumps(record, indent=1) + "\n")
