@@ -50,6 +50,7 @@
   ros__parameters:
     use_sim_time: false
     policy: ""                      # "" = the repository's policies/default
+    backend: torch                  # torch (policy.pt) or onnx (policy.onnx, ONNX Runtime)
     pose_timeout: 0.5
     period_tolerance: 0.01
     reset_stacks_on_command: true

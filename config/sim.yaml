@@ -9,6 +9,7 @@
     real_time_factor: 1.0     # sim seconds per wall second; run_graph.py --real-time-factor
     sim_slice: 0.01           # [s] sim time per step (2 physics steps of 0.005 s)
     state_rate: 100.0         # [Hz, sim time] joint_states and sim/girdle_positions
+    viewer: false             # true: MuJoCo's passive viewer where a display exists
 /**/mocap_node:
   ros__parameters:
     use_sim_time: true
@@ -18,6 +19,7 @@
   ros__parameters:
     use_sim_time: true
     policy: ""                # "" = the repository's policies/default
+    backend: torch            # torch (policy.pt) or onnx (policy.onnx, ONNX Runtime)
     pose_timeout: 0.5         # [s] no body_pose / phase_state for this long -> zero velocities
     period_tolerance: 0.01    # [s] warn when the mean control period drifts from 0.1 s by more
     reset_stacks_on_command: true

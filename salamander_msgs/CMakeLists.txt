@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.8)
 project(salamander_msgs)
 
-# Interfaces of the salamander ROS 2 graph (shared/INTERFACES.md).
+# Interfaces of the salamander ROS 2 graph (docs/INTERFACES.md).
 # Builds with an apt ROS 2 Jazzy install and with the PyPI wheels in .venv (scripts/setup.sh).
 
 find_package(ament_cmake REQUIRED)

@@ -1,4 +1,9 @@
-"""Build salamander_policy (ament_python); colcon puts the entry points in lib/<pkg>/."""
+"""Build salamander_policy (ament_python); colcon puts the entry points in lib/<pkg>/.
+
+`salamander-gait` is a user command, so it also goes to bin/ as a data file (setup.cfg sends
+every console script to lib/<pkg>/, where `ros2 run` looks): colcon puts a package's bin/ on PATH
+in install/setup.bash, on the pip route and on an apt ROS 2 machine alike.
+"""
 
 from glob import glob
 
@@ -14,6 +19,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/launch", glob("launch/*.py") + glob("launch/*.yaml")),
+        ("bin", ["bin/salamander-gait"]),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -25,6 +31,7 @@ setup(
         "console_scripts": [
             "policy_node = salamander_policy.policy_node:main",
             "tg_node = salamander_policy.tg_node:main",
+            "salamander-gait = salamander_policy.gait_cli:main",
         ],
     },
 )

@@ -3,12 +3,15 @@
 
 Publishes each gait of --gaits for --segment seconds of sim time (the graph's clock: the
 stamps of body_pose and phase_state), records body_pose and phase_state, and writes
-log.csv, trajectory.png and phases.png into --out. Used by scripts/demo.sh; works against any
-running graph (sim or hardware) in --namespace.
+log.csv, trajectory.png, phases.png and gait_quality.json into --out: per gait, each leg's phase
+coverage, reversals and cycles per second over the segment's last T* = 5 s, computed by the same
+functions as `eval`, so the graph's gait quality can be read against the training env's. Used
+by scripts/demo.sh; works against any running graph (sim or hardware) in --namespace.
 """
 
 import argparse
 import csv
+import json
 import math
 import sys
 import threading
@@ -22,13 +25,14 @@ from geometry_msgs.msg import PoseStamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from salamander.constants import BODY_PARTS
+from salamander.constants import BODY_PARTS, GAIT_PERIOD, LEGS
 from salamander.gaits import gait
 from salamander.quaternion import yaw_from_quaternion
 from salamander_msgs.msg import GaitCommand, PhaseState
+from salamander_train import metrics
 
 matplotlib.use("Agg")  # files only, no display needed
-import matplotlib.pyplot as plt  # noqa: E402 - after choosing the backend
+import matplotlib.pyplot as plt
 
 # Deeper than the graph's keep-last 1: the plots want every sample. gait_command: RELIABLE,
 # VOLATILE, depth 10, as the policy node subscribes.
@@ -132,6 +136,29 @@ def write_outputs(out: Path, poses: np.ndarray, states: np.ndarray,
     plt.close(fig)
 
 
+def gait_quality(states: np.ndarray, switches: list[tuple[float, int]], segment: float) -> list[dict]:
+    """Per gait segment, the legs' coverage, reversals/s and cycles/s over its last T*.
+
+    `states` rows are (t, mode, 5 phases, 5 omegas) at the TG's rate; the policy's omega is
+    constant over each control period, so sign changes count as at the control rate.
+    """
+    rows = []
+    for start, number in switches:
+        sel = (states[:, 0] >= start + segment - GAIT_PERIOD) & (states[:, 0] < start + segment)
+        if sel.sum() < 2:
+            continue
+        phase, omega = states[sel][None, :, 2:7], states[sel][None, :, 7:12]
+        dt = float(np.median(np.diff(states[sel, 0])))
+        cov = metrics.leg_coverage(phase, phase.shape[1])[0]
+        rev = metrics.reversals_per_s(omega, dt, settled_fraction=1.0)[0]
+        cyc = metrics.cycles_per_s(omega, settled_fraction=1.0)[0]
+        rows.append({"gait": number, "name": gait(number).name,
+                     "leg_coverage": dict(zip(LEGS, cov.round(3).tolist(), strict=True)),
+                     "leg_reversals_per_s": dict(zip(LEGS, rev.round(3).tolist(), strict=True)),
+                     "leg_cycles_per_s": dict(zip(BODY_PARTS, cyc.round(4).tolist(), strict=True))})
+    return rows
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--namespace", default="/salamander")
@@ -169,7 +196,14 @@ def main() -> int:
         rclpy.try_shutdown()
     write_outputs(args.out, poses[poses[:, 0] >= switches[0][0]], states[states[:, 0] >= switches[0][0]],
                   switches)
-    print(f"demo: wrote {args.out}/log.csv, trajectory.png, phases.png", flush=True)
+    quality = gait_quality(states, switches, args.segment)
+    (args.out / "gait_quality.json").write_text(json.dumps(quality, indent=1) + "\n")
+    for row in quality:
+        cov, rev = row["leg_coverage"], row["leg_reversals_per_s"]
+        print(f"demo: gait {row['gait']:2d} last {GAIT_PERIOD:g} s: coverage "
+              + " ".join(f"{k} {v:.2f}" for k, v in cov.items()) + "; reversals/s "
+              + " ".join(f"{k} {v:.1f}" for k, v in rev.items()), flush=True)
+    print(f"demo: wrote {args.out}/log.csv, trajectory.png, phases.png, gait_quality.json", flush=True)
     return 0
 
 

@@ -119,7 +119,7 @@ def main() -> int:
         overrides["policy_node"] = {"policy": str(Path(args.policy).resolve())}
     stopping = False
 
-    def on_signal(signum, frame):  # noqa: ARG001 - signal handler signature
+    def on_signal(signum, frame):
         nonlocal stopping
         stopping = True
 

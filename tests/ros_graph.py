@@ -1,8 +1,7 @@
 """Support for ROS tests: the colcon workspace, an isolated DDS domain, node processes.
 
 Not a test module. Node executables are started straight from install/<pkg>/lib/<pkg>/ so the
-tests need neither the ros2 CLI nor launch (absent on the PyPI route,
-shared/notes/ros2-from-pip.md). Every process of one pytest session shares one ROS_DOMAIN_ID
+tests need neither the ros2 CLI nor launch (absent on the PyPI route, docs/ROS.md). Every process of one pytest session shares one ROS_DOMAIN_ID
 and discovers on localhost only, so parallel CI jobs and a lab graph cannot interfere.
 """
 

@@ -1,7 +1,7 @@
 """XW540-T260 Protocol 2.0 control table: the addresses, sizes and units this driver touches.
 
 Kept apart from the bus class so that the numbers that come from the ROBOTIS e-Manual sit in one
-reviewable place (shared/notes/hardware.md lists the same table).
+reviewable place.
 """
 
 import math
@@ -9,7 +9,7 @@ import math
 MODEL_NUMBER_XW540_T260 = 1170
 PROTOCOL_VERSION = 2.0
 
-# (address, size in bytes)
+# Registers: address and size in bytes.
 MODEL_NUMBER = (0, 2)
 RETURN_DELAY_TIME = (9, 1)  # EEPROM, unit 2 us; X-series default 250 (= 500 us)
 OPERATING_MODE = (11, 1)  # EEPROM
@@ -59,3 +59,15 @@ HARDWARE_ERROR_BITS: dict[int, str] = {
 def describe_hardware_error(status: int) -> str:
     """Human-readable list of the Hardware Error Status bits that are set ('' when none)."""
     return ", ".join(name for bit, name in HARDWARE_ERROR_BITS.items() if status & (1 << bit))
+
+
+def hardware_error_bits(status: int) -> str:
+    """Every set bit with its number, e.g. 'overheating (bit 2), overload (bit 5)'.
+
+    Bits the e-Manual leaves unnamed still show, so no alert goes unreported.
+    """
+    return ", ".join(
+        f"{HARDWARE_ERROR_BITS[bit]} (bit {bit})" if bit in HARDWARE_ERROR_BITS else f"bit {bit}"
+        for bit in range(8)
+        if status & (1 << bit)
+    )

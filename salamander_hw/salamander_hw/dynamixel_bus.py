@@ -9,13 +9,14 @@ in tests/emulators/ with the real SDK in between.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import dynamixel_sdk as sdk
 import numpy as np
 
 from salamander_hw import control_table as ct
+from salamander_hw.port_errors import PORT_EXCEPTIONS, port_error_text
 
 _CRC_ERROR = 3  # status-packet error number: the servo saw a corrupt instruction packet
 _ALERT_BIT = 0x80  # status-packet alert bit: read Hardware Error Status for the cause
@@ -116,6 +117,7 @@ class JointReading:
     velocity: np.ndarray  # rad/s
     current: np.ndarray  # A
     ticks: np.ndarray  # raw Present Position
+    alerted: tuple[int, ...] = ()  # IDs whose status packet carried the alert bit
 
 
 @dataclass
@@ -150,6 +152,26 @@ class DynamixelStatusError(DynamixelError):
     """The servo answered but refused the instruction (range, access, ...)."""
 
 
+class DynamixelPortError(DynamixelError):
+    """The serial port itself failed: missing, not permitted, not a serial device, unplugged.
+
+    Not a DynamixelCommError: no servo is to blame, so nothing may be reported as a missing ID.
+    """
+
+
+class ServoFaultError(DynamixelError):
+    """Servos report a Hardware Error Status: torque must not come on until they report none."""
+
+    def __init__(self, faults: dict[int, int]) -> None:
+        """One message naming every servo and every bit."""
+        self.faults = dict(faults)
+        named = "; ".join(f"ID {i}: {ct.hardware_error_bits(s)}" for i, s in sorted(self.faults.items()))
+        super().__init__(
+            f"hardware error reported by {named}; remove the cause (a servo that shut down keeps the "
+            "alert until it is rebooted or power-cycled)"
+        )
+
+
 class ServoMismatchError(DynamixelError):
     """Ping found missing servos or servos of another model; lists every one of them."""
 
@@ -179,6 +201,39 @@ class _Counters:
     alerts: set[int] = field(default_factory=set)
 
 
+class _ErrorKeepingHandler:
+    """The packet handler as GroupSyncRead sees it, keeping each servo's status error byte.
+
+    GroupSyncRead drops the error byte of every status packet, and with it the alert bit that
+    says a servo has a hardware error; this proxy records it per ID (plain and fast sync read).
+    """
+
+    def __init__(self, ph: sdk.PacketHandler, data_length: int) -> None:
+        """Wrap `ph`; `data_length` is the sync read's length (the fast reply's stride)."""
+        self._ph = ph
+        self._length = data_length
+        self.errors: dict[int, int] = {}
+
+    def readRx(self, port: sdk.PortHandler, dxl_id: int, length: int) -> tuple:  # noqa: N802 - SDK name
+        """Plain sync read: one status packet per servo."""
+        data, result, error = self._ph.readRx(port, dxl_id, length)
+        if result == sdk.COMM_SUCCESS:
+            self.errors[dxl_id] = error
+        return data, result, error
+
+    def fastSyncReadRx(self, port: sdk.PortHandler, dxl_id: int, length: int) -> tuple:  # noqa: N802
+        """Fast sync read: one packet, per servo ERR, ID, data, CRC."""
+        data, result, error = self._ph.fastSyncReadRx(port, dxl_id, length)
+        if result == sdk.COMM_SUCCESS:
+            stride = self._length + 4
+            for k in range(0, len(data) - 1, stride):
+                self.errors[data[k + 1]] = data[k]
+        return data, result, error
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self._ph, name)
+
+
 class DynamixelBus:
     """Open, check, configure, command and read the servos of one bus."""
 
@@ -189,7 +244,8 @@ class DynamixelBus:
         self._ph = sdk.PacketHandler(ct.PROTOCOL_VERSION)
         self._ids = [j.servo_id for j in config.joints]
         self._write = sdk.GroupSyncWrite(self._port, self._ph, *ct.GOAL_POSITION)
-        self._read = sdk.GroupSyncRead(self._port, self._ph, *ct.STATE_BLOCK)
+        self._read_errors = _ErrorKeepingHandler(self._ph, ct.STATE_BLOCK[1])
+        self._read = sdk.GroupSyncRead(self._port, self._read_errors, *ct.STATE_BLOCK)
         for servo_id in self._ids:
             self._read.addParam(servo_id)
             self._write.addParam(servo_id, le_bytes(ct.CENTER_TICK, ct.GOAL_POSITION[1]))
@@ -199,12 +255,18 @@ class DynamixelBus:
     # port ------------------------------------------------------------------------------------
 
     def open(self) -> None:
-        """Open the serial port at the configured baud rate (the SDK's default is 1 Mbps)."""
-        if not self._port.openPort():
-            raise DynamixelError(f"cannot open {self.config.port}")
-        if not self._port.setBaudRate(self.config.baud_rate):
-            self._port.closePort()
-            raise DynamixelError(f"baud rate {self.config.baud_rate} not supported by the SDK")
+        """Open the serial port at the configured baud rate (the SDK's default is 1 Mbps).
+
+        The SDK lets pyserial's exceptions through; they become DynamixelPortError with the cause.
+        """
+        try:
+            if not self._port.openPort():
+                raise DynamixelPortError(f"serial port {self.config.port}: cannot open")
+            if not self._port.setBaudRate(self.config.baud_rate):
+                self._port.closePort()
+                raise DynamixelError(f"baud rate {self.config.baud_rate} not supported by the SDK")
+        except PORT_EXCEPTIONS as exc:
+            raise DynamixelPortError(port_error_text(self.config.port, exc)) from exc
 
     def close(self) -> None:
         """Close the port (torque is the caller's business: see `torque_off_failsafe`)."""
@@ -232,7 +294,13 @@ class DynamixelBus:
         for attempt in range(self.config.max_comm_retries + 1):
             if attempt:
                 self.counters.retries += 1
-            reply = call()
+            try:
+                reply = call()
+            except PORT_EXCEPTIONS as exc:  # the port, not a servo: no retry
+                self._port.is_using = False  # the SDK sets it per packet and would stay "busy"
+                self.counters.failures += 1
+                raise DynamixelPortError(f"{what} on ID {servo_id}: "
+                                         f"{port_error_text(self.config.port, exc)}") from exc
             value, result, error = reply if len(reply) == 3 else (0, *reply)
             if result != sdk.COMM_SUCCESS:
                 continue
@@ -327,6 +395,18 @@ class DynamixelBus:
         for servo_id in self._ids:
             self.write_register(servo_id, ct.TORQUE_ENABLE, int(enabled))
 
+    def hardware_errors(self, servo_ids: Iterable[int] | None = None) -> dict[int, int]:
+        """Hardware Error Status of `servo_ids` (default: every servo), only those with bits set."""
+        ids = self._ids if servo_ids is None else servo_ids
+        statuses = {i: self.read_register(i, ct.HARDWARE_ERROR_STATUS) for i in ids}
+        return {i: s for i, s in statuses.items() if s}
+
+    def require_no_hardware_error(self) -> None:
+        """Raise ServoFaultError naming every servo that reports a hardware error."""
+        faults = self.hardware_errors()
+        if faults:
+            raise ServoFaultError(faults)
+
     # cyclic I/O ----------------------------------------------------------------------------------
 
     def goal_ticks(self, positions: Sequence[float]) -> np.ndarray:
@@ -358,13 +438,34 @@ class DynamixelBus:
         return self._write.txPacket(), 0
 
     def _sync_read(self) -> tuple[int, int]:
+        self._read_errors.errors.clear()  # per attempt: who answered this time
         if self.config.fast_sync_read:
             return self._read.fastSyncRead(), 0
         return self._read.txRxPacket(), 0
 
+    def _silent_servo(self) -> str:
+        """Who broke the last failed plain sync read, as text to append to the error.
+
+        The SDK reads the replies in configuration order and stops at the first one missing, so
+        that servo is the one to name. A fast sync read has one reply for all: no one to name.
+        """
+        if self.config.fast_sync_read:
+            return ""
+        silent = next((i for i in self._ids if i not in self._read_errors.errors), None)
+        return "" if silent is None else f"; no answer from ID {silent} (the servos after it were not read)"
+
     def read_state(self) -> JointReading:
-        """One sync read of present current, velocity and position of every servo."""
-        self._transact("sync read present state", sdk.BROADCAST_ID, self._sync_read)
+        """One sync read of present current, velocity and position of every servo.
+
+        `alerted` lists the servos whose reply carried the alert bit: read their Hardware Error
+        Status (`hardware_errors`) to learn which fault it is.
+        """
+        try:
+            self._transact("sync read present state", sdk.BROADCAST_ID, self._sync_read)
+        except DynamixelCommError as exc:
+            raise DynamixelCommError(f"{exc}{self._silent_servo()}") from exc
+        alerted = tuple(i for i in self._ids if self._read_errors.errors.get(i, 0) & _ALERT_BIT)
+        self.counters.alerts.update(alerted)
         n = len(self._ids)
         pos, vel, cur, ticks = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64)
         for k, (servo_id, joint) in enumerate(zip(self._ids, self.config.joints, strict=True)):
@@ -376,7 +477,7 @@ class DynamixelBus:
             pos[k] = ticks_to_rad(raw[2], joint.direction, joint.zero_offset_ticks)
             vel[k] = joint.direction * raw[1] * ct.VELOCITY_RAD_S_PER_UNIT
             cur[k] = joint.direction * raw[0] * ct.CURRENT_A_PER_UNIT
-        return JointReading(position=pos, velocity=vel, current=cur, ticks=ticks)
+        return JointReading(position=pos, velocity=vel, current=cur, ticks=ticks, alerted=alerted)
 
     def read_health(self, index: int) -> ServoHealth:
         """Hardware error status, Bus Watchdog, input voltage and temperature of joint `index`.
@@ -421,15 +522,20 @@ class DynamixelBus:
                 return unconfirmed
             self._port.is_using = False  # an exception mid-transaction can leave it set
             address = ct.TORQUE_ENABLE[0]
-            self._ph.write1ByteTxOnly(self._port, sdk.BROADCAST_ID, address, 0)
+            try:
+                self._ph.write1ByteTxOnly(self._port, sdk.BROADCAST_ID, address, 0)
+            except Exception:  # still ask each servo below
+                self._port.is_using = False
             for servo_id in self._ids:
                 try:
                     result, _ = self._ph.write1ByteTxRx(self._port, servo_id, address, 0)
-                except Exception:  # noqa: BLE001 - the fail-safe must reach every servo
+                except Exception:  # the fail-safe must reach every servo
                     self._port.is_using = False
                     continue
                 if result == sdk.COMM_SUCCESS:
                     unconfirmed.remove(servo_id)
-        except Exception:  # noqa: BLE001 - never raise from the fail-safe
+        except Exception:  # never raise from the fail-safe
             pass
+        finally:
+            self._port.is_using = False  # or every later request reports "port is in use"
         return unconfirmed

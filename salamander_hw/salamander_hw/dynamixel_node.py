@@ -6,9 +6,18 @@ torque off. With `autostart` the node runs configure and activate itself, becaus
 route has no `ros2 lifecycle` CLI; for the same reason `~/reset` (std_srvs/Trigger) leaves a
 latched ESTOP / LIMP / FAULT through the activation path (registers, torque on, homing from the
 present positions) without a restart. All numbers live in DynamixelBus and SafetyMonitor.
+
+Failing safe and saying why: rclpy turns an exception in a transition callback into ERROR
+without a word, so every transition logs its exception first and `on_error` then turns torque
+off and confirms it. A servo whose status packets carry the alert bit has its Hardware Error
+Status read at once; any set bit latches FAULT with torque off on every servo, and activation
+(so `~/reset` too) is refused while any servo still reports an error.
 """
 
+import functools
 import time
+import traceback
+from collections.abc import Callable
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -19,10 +28,30 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from salamander_hw import hw_params
-from salamander_hw.dynamixel_bus import DynamixelBus, DynamixelError, ServoHealth
+from salamander_hw.dynamixel_bus import DynamixelBus, DynamixelError, ServoFaultError, ServoHealth
 from salamander_hw.safety import LATCHED, Mode, SafetyMonitor, order_targets
 
 HEALTH_EVERY = 5  # control cycles between two round-robin health reads (one servo each)
+
+
+def logged_transition(
+    callback: Callable[["DynamixelNode", State], TransitionCallbackReturn],
+) -> Callable[["DynamixelNode", State], TransitionCallbackReturn]:
+    """Log what a transition callback raised, then return ERROR so that rclpy runs `on_error`.
+
+    rclpy catches the exception itself and returns ERROR with nothing logged.
+    """
+
+    @functools.wraps(callback)
+    def transition(node: "DynamixelNode", state: State) -> TransitionCallbackReturn:
+        try:
+            return callback(node, state)
+        except Exception as exc:  # reported here, handled by on_error
+            node.get_logger().error(f"{callback.__name__} raised {type(exc).__name__}: {exc}\n"
+                                    f"{traceback.format_exc()}")
+            return TransitionCallbackReturn.ERROR
+
+    return transition
 
 
 class DynamixelNode(Node):
@@ -53,6 +82,7 @@ class DynamixelNode(Node):
 
     # lifecycle ---------------------------------------------------------------------------------
 
+    @logged_transition
     def on_configure(self, state: State) -> TransitionCallbackReturn:
         """Open the port, check every servo, read where the joints are."""
         self.bus = DynamixelBus(self.settings.bus)
@@ -69,17 +99,20 @@ class DynamixelNode(Node):
         self.get_logger().info(f"{len(self.names)} servos found on {self.settings.bus.port}")
         return TransitionCallbackReturn.SUCCESS
 
+    @logged_transition
     def on_activate(self, state: State) -> TransitionCallbackReturn:
         """Start the loop: registers, torque on, homing from the present positions, follow."""
         try:
             self.start_loop()
         except DynamixelError as exc:
             self.get_logger().error(f"activate failed: {exc}")
-            self.bus.torque_off_failsafe()
+            self.stop_loop()
+            self.monitor.deactivate()
             return TransitionCallbackReturn.FAILURE
         self.active = True
         return super().on_activate(state)
 
+    @logged_transition
     def on_deactivate(self, state: State) -> TransitionCallbackReturn:
         """Stop the loop and turn torque off."""
         self.active = False
@@ -100,13 +133,27 @@ class DynamixelNode(Node):
         self.release()
         return TransitionCallbackReturn.SUCCESS
 
+    def on_error(self, state: State) -> TransitionCallbackReturn:
+        """A transition raised (logged by `logged_transition`): torque off, confirmed, port closed.
+
+        SUCCESS takes the node to unconfigured, from where configure may be tried again.
+        """
+        self.active = False
+        self.stop_loop()
+        self.monitor.deactivate()
+        self.on_cleanup(state)
+        self.get_logger().error("transition error: torque off, port closed, node unconfigured")
+        return TransitionCallbackReturn.SUCCESS
+
     def start_loop(self) -> None:
         """Registers, goals = present (no jump), torque on, Bus Watchdog, then home and follow.
 
         Shared by lifecycle activation and `~/reset`, so a reset is exactly a re-activation.
         `configure` also clears a Bus Watchdog that expired while the loop was stopped. Raises
-        DynamixelError before the mode machine is touched, so a failed start stays latched.
+        DynamixelError before the mode machine is touched, so a failed start stays latched;
+        ServoFaultError, before anything is written, while any servo reports a hardware error.
         """
+        self.bus.require_no_hardware_error()
         self.bus.configure()
         self.present = self.bus.read_state().position
         self.bus.write_goal_positions(self.present)
@@ -117,16 +164,23 @@ class DynamixelNode(Node):
         self.timer = self.create_timer(1.0 / self.settings.control_rate_hz, self.control_cycle)
         self.get_logger().info("torque on, moving to the rest posture")
 
-    def stop_loop(self) -> None:
-        """Cancel the control timer and turn torque off (never raises)."""
+    def stop_loop(self) -> list[int]:
+        """Cancel the control timer and turn torque off (never raises); returns unconfirmed IDs."""
         if self.timer is not None:
             self.destroy_timer(self.timer)
             self.timer = None
-        if self.bus is not None:
-            unconfirmed = self.bus.torque_off_failsafe()
-            if unconfirmed:
-                self.get_logger().error(f"torque off not confirmed by IDs {unconfirmed}")
+        unconfirmed = self.torque_off() if self.bus is not None else []
         self.torque_on = False
+        return unconfirmed
+
+    def torque_off(self) -> list[int]:
+        """Torque off on every servo (broadcast, then one acknowledged write each), logged either way."""
+        unconfirmed = self.bus.torque_off_failsafe()
+        if unconfirmed:
+            self.get_logger().error(f"torque off not confirmed by IDs {unconfirmed}")
+        else:
+            self.get_logger().info("torque off, confirmed by every servo")
+        return unconfirmed
 
     def release(self) -> None:
         """Torque off and close the port; used on shutdown and Ctrl-C."""
@@ -147,7 +201,7 @@ class DynamixelNode(Node):
         """Latch torque off now; only `~/reset` or re-activation (deactivate, activate) releases it."""
         self.monitor.emergency_stop()
         if self.bus is not None:
-            unconfirmed = self.bus.torque_off_failsafe()
+            unconfirmed = self.torque_off()
             response.message = (
                 f"torque off; unconfirmed IDs {unconfirmed}"
                 if unconfirmed
@@ -162,7 +216,8 @@ class DynamixelNode(Node):
         """Leave ESTOP / LIMP / FAULT by re-homing from the present positions (= re-activation).
 
         Refused outside the lifecycle state active (torque must not come on while the node is
-        inactive) and when nothing is latched (re-homing a walking robot would stop its gait).
+        inactive), when nothing is latched (re-homing a walking robot would stop its gait) and
+        while any servo reports a hardware error (the reason names the servo and the bit).
         The service runs in the executor that runs the control timer, so the bus keeps one user.
         """
         mode = self.monitor.mode
@@ -176,9 +231,9 @@ class DynamixelNode(Node):
             try:
                 self.start_loop()
             except DynamixelError as exc:
-                unconfirmed = self.bus.torque_off_failsafe()
-                self.torque_on = False
-                response.message = f"reset failed, still {mode.value}: {exc}" + (
+                unconfirmed = self.stop_loop()
+                verb = "refused" if isinstance(exc, ServoFaultError) else "failed"
+                response.message = f"reset {verb}, still {mode.value}: {exc}" + (
                     f"; torque off unconfirmed by IDs {unconfirmed}" if unconfirmed else ""
                 )
             else:
@@ -201,16 +256,20 @@ class DynamixelNode(Node):
             self.present = reading.position
             self.monitor.on_comm(True)
             self.publish_state(reading)
+            if reading.alerted:  # the alert bit says only "an error": the register says which
+                for servo_id, error in self.bus.hardware_errors(reading.alerted).items():
+                    self.monitor.on_hardware_error(servo_id, error)
             if self.cycle % HEALTH_EVERY == 0:
                 health = self.bus.next_health()
                 self.health[health.servo_id] = health
                 self.monitor.on_health(health.servo_id, health.watchdog_expired)
+                self.monitor.on_hardware_error(health.servo_id, health.hardware_error)
         except DynamixelError as exc:
             self.get_logger().warning(f"bus: {exc}", throttle_duration_sec=1.0)
-            self.monitor.on_comm(False)
+            self.monitor.on_comm(False, str(exc))
         command = self.monitor.step(self.present, now)
         if self.monitor.mode is not mode_before:
-            self.get_logger().info(f"{self.monitor.mode.value}: {self.monitor.reason}")
+            self.log_mode()
         if not command.torque:
             if self.torque_on:
                 self.stop_loop()
@@ -219,7 +278,15 @@ class DynamixelNode(Node):
             self.bus.write_goal_positions(command.goal)
         except DynamixelError as exc:
             self.get_logger().warning(f"bus: {exc}", throttle_duration_sec=1.0)
-            self.monitor.on_comm(False)
+            self.monitor.on_comm(False, str(exc))
+
+    def log_mode(self) -> None:
+        """One line per mode change; FAULT at error severity (one call site per severity)."""
+        text = f"{self.monitor.mode.value}: {self.monitor.reason}"
+        if self.monitor.mode is Mode.FAULT:
+            self.get_logger().error(text)
+        else:
+            self.get_logger().info(text)
 
     def publish_state(self, reading) -> None:
         """joint_states in the joint order of the paper."""
@@ -279,6 +346,7 @@ def main(args: list[str] | None = None) -> None:
     try:
         if node.settings.autostart and not autostart(node):
             failed = True
+            node.get_logger().fatal("autostart failed: the node is not active (the cause is logged above)")
         else:
             rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -7,6 +7,7 @@ hand-computed numbers. The node asks `step` once per control cycle what to comma
   RUNNING --targets stale--> HOLD (goal = present position when they went stale; resumes on
                              fresh targets) or LIMP (torque off; latched)
   any --comm failures beyond the bound--> FAULT (torque off; latched)
+  any but PASSIVE / ESTOP --a servo reports a Hardware Error Status--> FAULT (torque off; latched)
   any --emergency stop--> ESTOP (torque off; latched)
 Latched modes are left only through `activate` (lifecycle re-activation or a reset), which
 homes again from the positions read at that moment.
@@ -24,6 +25,7 @@ import numpy as np
 from salamander.constants import JOINT_NAMES
 from salamander.target_limits import limit_targets
 from salamander.tg import rest_posture
+from salamander_hw.control_table import hardware_error_bits
 
 
 class Mode(enum.Enum):
@@ -148,11 +150,24 @@ class SafetyMonitor:
         self._targets = np.asarray(targets, dtype=float).copy()
         self._target_time = now
 
-    def on_comm(self, ok: bool) -> None:
-        """Count consecutive failed bus cycles; too many -> FAULT."""
+    def on_comm(self, ok: bool, cause: str | None = None) -> None:
+        """Count consecutive failed bus cycles; too many -> FAULT, naming the last `cause`."""
         self._failures = 0 if ok else self._failures + 1
         if self._failures >= self.config.max_comm_failures and self.mode is not Mode.ESTOP:
-            self._set(Mode.FAULT, f"{self._failures} consecutive bus failures")
+            last = f", last: {cause}" if cause else ""
+            self._set(Mode.FAULT, f"{self._failures} consecutive bus failures{last}")
+
+    def on_hardware_error(self, servo_id: int, status: int) -> None:
+        """A servo reports a hardware error (overload, overheating, voltage, shock, encoder) -> FAULT.
+
+        Latched with torque off on every servo, not only the one that alerted: a leg that stopped
+        pushing makes the gait drag it, and overload or overheating get worse under load. An
+        e-stop stays an e-stop; torque is off in PASSIVE anyway, and activation checks again.
+        """
+        if status and self.mode not in (Mode.PASSIVE, Mode.ESTOP):
+            self._set(Mode.FAULT, f"hardware error on ID {servo_id}: {hardware_error_bits(status)} "
+                                  f"(Hardware Error Status {status:#04x}); torque off on every servo; "
+                                  "~/reset once the servo reports no error")  # fmt: skip
 
     def on_health(self, servo_id: int, watchdog_expired: bool) -> None:
         """A servo whose Bus Watchdog fired has stopped and refuses goals -> FAULT (latched).

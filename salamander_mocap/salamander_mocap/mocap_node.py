@@ -1,7 +1,9 @@
 """Publishes the planar `body_pose` from the simulator's girdle positions or from Qualisys.
 
 Both sources go through salamander.pose.body_pose_from_girdles, so the pose the policy saw in
-training is the pose it gets on the robot.
+training is the pose it gets on the robot, and through salamander.pose_guard, so a non-finite
+pose or one that jumps faster than the robot can move is dropped (counted, logged) before anyone
+sees it; the policy node then finds body_pose stale and holds the phases.
 """
 
 import asyncio
@@ -15,12 +17,14 @@ from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from salamander.pose import body_pose_from_girdles
+from salamander.pose_guard import PoseGuard
 from salamander_mocap.qualisys_source import (
     PoseSample,
     QualisysConfig,
     QualisysSource,
     stream_rate,
 )
+from salamander_policy.parameters import declare
 
 # Sensor-data-like: keep only the newest pose. RELIABLE, unlike rclpy's qos_profile_sensor_data
 # (BEST_EFFORT), because a best-effort publisher cannot serve the default (reliable)
@@ -34,9 +38,11 @@ class MocapNode(Node):
     def __init__(self) -> None:
         """Read parameters into typed values and start the chosen source."""
         super().__init__("mocap_node")
-        source = self.declare_parameter("source", "sim").value
-        self.frame_id = self.declare_parameter("frame_id", "world").value
+        source = declare(self, "source", "sim", "where poses come from: 'sim' (sim/girdle_positions) "
+                         "or 'qualisys' (QTM real-time protocol)")
+        self.frame_id = declare(self, "frame_id", "world", "frame_id of body_pose")
         self.pub = self.create_publisher(PoseStamped, "body_pose", POSE_QOS)
+        self.guard = PoseGuard()
         self.qualisys: QualisysSource | None = None
         self.loop: asyncio.AbstractEventLoop | None = None
         self.thread: threading.Thread | None = None
@@ -51,25 +57,29 @@ class MocapNode(Node):
             raise ValueError(f"parameter source must be 'sim' or 'qualisys', got {source!r}")
 
     def on_girdles(self, msg) -> None:
-        """Sim: the stamp of the girdle message (sim time) carries over."""
+        """Sim: the stamp of the girdle message (sim time) carries over and times the jump check."""
         front = (msg.front.x, msg.front.y)
         hind = (msg.hind.x, msg.hind.y)
         try:
-            x, y, yaw = body_pose_from_girdles(front, hind)
+            pose = body_pose_from_girdles(front, hind)
         except ValueError as exc:
             self.get_logger().warning(f"no pose: {exc}", throttle_duration_sec=1.0)
             return
-        self.publish(x, y, yaw, msg.header.stamp)
+        if self.plausible(pose, msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9):
+            self.publish(*pose, msg.header.stamp)
 
     def start_qualisys(self) -> None:
         """Run the asyncio Qualisys client in its own thread and event loop."""
         config = QualisysConfig(
-            host=self.declare_parameter("qualisys_host", "127.0.0.1").value,
-            port=self.declare_parameter("qualisys_port", 22223).value,
-            front=self.declare_parameter("front_name", "front_girdle").value,
-            hind=self.declare_parameter("hind_name", "hind_girdle").value,
-            use_6d=self.declare_parameter("use_6d", False).value,
-            frames=stream_rate(self.declare_parameter("stream_rate_hz", 0.0).value),
+            host=declare(self, "qualisys_host", "127.0.0.1", "address of the QTM computer"),
+            port=declare(self, "qualisys_port", 22223, "QTM real-time port (22223: little-endian)",
+                         1, 65535),
+            front=declare(self, "front_name", "front_girdle", "QTM label of the front girdle "
+                          "(3D marker, or 6DOF body with use_6d)"),
+            hind=declare(self, "hind_name", "hind_girdle", "QTM label of the hind girdle"),
+            use_6d=declare(self, "use_6d", False, "girdles are 6DOF bodies, not 3D markers"),
+            frames=stream_rate(declare(self, "stream_rate_hz", 0.0, "[Hz] frames QTM streams; "
+                                       "0: every camera frame", 0.0, 1000.0)),
         )
         self.loop = asyncio.new_event_loop()
         self.qualisys = QualisysSource(config, self.on_sample)
@@ -78,11 +88,22 @@ class MocapNode(Node):
         self.thread.start()
 
     def on_sample(self, sample: PoseSample) -> None:
-        """Qualisys: stamped with the receive time (ROS clock), see qualisys_source."""
+        """Qualisys: stamped with the receive time (ROS clock), see qualisys_source.
+
+        The jump check uses the camera time instead, which is exact between frames.
+        """
         if not self.context.ok():  # Ctrl-C shut the context down; frames arrive until `stop`
             return
-        x, y, yaw = sample.pose
-        self.publish(x, y, yaw, self.get_clock().now().to_msg())
+        if self.plausible(sample.pose, sample.camera_time_s):
+            self.publish(*sample.pose, self.get_clock().now().to_msg())
+
+    def plausible(self, pose, t: float) -> bool:
+        """The guard's verdict on the pose measured at `t` [s]; a rejection is logged (throttled)."""
+        reason = self.guard.check(pose, t)
+        if reason is not None:
+            self.get_logger().warning(f"pose rejected: {reason} ({self.guard.rejected} rejected so far)",
+                                      throttle_duration_sec=1.0)
+        return reason is None
 
     def publish(self, x: float, y: float, yaw: float, stamp) -> None:
         """Planar pose: z = 0, orientation a rotation about z."""

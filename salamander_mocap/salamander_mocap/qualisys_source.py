@@ -214,5 +214,5 @@ class QualisysSource:
         sample = PoseSample(pose, packet.timestamp * 1e-6, packet.framenumber, receive_time)
         try:
             self._on_pose(sample)
-        except Exception:  # noqa: BLE001 - an exception here would close the QTM transport
+        except Exception:  # an exception here would close the QTM transport
             LOG.exception("pose callback failed")

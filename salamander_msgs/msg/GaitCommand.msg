@@ -1,4 +1,4 @@
-# A gait command for the policy node (shared/INTERFACES.md).
+# A gait command for the policy node (docs/INTERFACES.md).
 # gait 1..22 selects the paper's repertoire (Table "Repertoire of 22 Representative Gait
 # Commands"); gait 0 = custom: translate along heading and/or turn. A custom command with
 # translate false and turn 0 is STOP: the phases hold still.

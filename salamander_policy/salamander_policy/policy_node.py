@@ -2,7 +2,8 @@
 
 All numbers come from the core: `parse_gait_command` validates commands, `PolicyRunner` holds
 the training PhaseController (num = 1) and decides standby / stale / reset, the loaded policy
-maps observations to raw actions. The timer runs on the node clock, i.e. on /clock when
+(policy.pt on torch or policy.onnx on ONNX Runtime: parameter `backend`) maps observations to
+raw actions. The timer runs on the node clock, i.e. on /clock when
 use_sim_time is set (config/sim.yaml), so the 0.1 s period is sim time like in training.
 """
 
@@ -17,11 +18,13 @@ from rclpy.node import Node
 
 from salamander.command import parse_gait_command
 from salamander.constants import CTRL_DT, OBS_DIM
-from salamander.policy_io import PolicyFileError, load_policy
+from salamander.policy_io import PolicyFileError
+from salamander.policy_onnx import load_policy_backend
 from salamander.policy_runner import DEFAULT_POLICY, PolicyRunner
 from salamander.quaternion import yaw_from_quaternion
 from salamander.timing import PeriodMonitor
 from salamander_msgs.msg import GaitCommand, PhaseState, PhaseVelocity
+from salamander_policy.parameters import declare
 from salamander_policy.qos import COMMAND, STREAM
 
 
@@ -31,11 +34,17 @@ class PolicyNode(Node):
     def __init__(self) -> None:
         """Read parameters once, load and check the policy (PolicyFileError if unusable)."""
         super().__init__("policy_node")
-        path = self.declare_parameter("policy", "").value or str(DEFAULT_POLICY)
-        pose_timeout = float(self.declare_parameter("pose_timeout", 0.5).value)
-        tolerance = float(self.declare_parameter("period_tolerance", 0.01).value)
-        reset = bool(self.declare_parameter("reset_stacks_on_command", True).value)
-        policy = load_policy(path)  # refuses a mismatched joint order, period, layout, ...
+        path = declare(self, "policy", "", "exported policy directory (policy.json, policy.pt); "
+                       "empty: the repository's policies/default") or str(DEFAULT_POLICY)
+        pose_timeout = float(declare(self, "pose_timeout", 0.5, "[s] no accepted body_pose or "
+                                     "phase_state for this long: zero phase velocities", 0.01, 10.0))
+        tolerance = float(declare(self, "period_tolerance", 0.01, "[s] warn when the mean control "
+                                  "period drifts from 0.1 s by more", 0.0, 1.0))
+        reset = bool(declare(self, "reset_stacks_on_command", True, "start fresh pose and phase "
+                             "stacks when the gait command changes"))
+        backend = str(declare(self, "backend", "torch", "inference backend of the exported policy: "
+                              "'torch' (policy.pt) or 'onnx' (policy.onnx)"))
+        policy = load_policy_backend(path, backend)  # refuses a mismatched joint order, period, ...
         if policy.action_space != "phase":
             raise PolicyFileError(f"{path}: action_space {policy.action_space!r}, this node needs 'phase'")
         torch.set_num_threads(1)  # one thread: steady inference latency next to the sim
@@ -51,8 +60,8 @@ class PolicyNode(Node):
         self.create_subscription(PhaseState, "phase_state", self.on_phase, STREAM)
         self.create_timer(CTRL_DT, self.on_timer)
         meta = policy.metadata
-        self.get_logger().info(f"ready: policy {path} (iteration {meta.get('iteration')}), "
-                               f"waiting for a gait command")
+        self.get_logger().info(f"ready: policy {path} (iteration {meta.get('iteration')}, backend "
+                               f"{backend}), waiting for a gait command")
 
     def now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -68,7 +77,12 @@ class PolicyNode(Node):
 
     def on_pose(self, msg: PoseStamped) -> None:
         q, p = msg.pose.orientation, msg.pose.position
-        self.runner.on_pose(np.array([p.x, p.y, yaw_from_quaternion(q.x, q.y, q.z, q.w)]), self.now())
+        pose = np.array([p.x, p.y, yaw_from_quaternion(q.x, q.y, q.z, q.w)])
+        reason = self.runner.on_pose(pose, self.now())
+        if reason is not None:
+            self.get_logger().warning(f"body_pose rejected: {reason} ({self.runner.pose_guard.rejected} "
+                                      "rejected so far)", throttle_duration_sec=1.0)
+            return
         self.pose_stamp = msg.header.stamp
 
     def on_phase(self, msg: PhaseState) -> None:

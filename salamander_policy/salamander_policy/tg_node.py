@@ -22,6 +22,7 @@ from salamander.phase_generator import PhaseGenerator, TgSettings
 from salamander.robot import load_robot_config, target_bounds
 from salamander.timing import PeriodMonitor
 from salamander_msgs.msg import PhaseState, PhaseVelocity
+from salamander_policy.parameters import declare
 from salamander_policy.qos import STREAM
 
 
@@ -31,12 +32,18 @@ class TgNode(Node):
     def __init__(self) -> None:
         """Read parameters and config/robot.yaml's target envelope once."""
         super().__init__("tg_node")
-        period = float(self.declare_parameter("period", 0.02).value)
-        timeout = float(self.declare_parameter("velocity_timeout", 0.3).value)
-        ramp = float(self.declare_parameter("ramp_time", 0.5).value)
-        initial = tuple(float(v) for v in self.declare_parameter("initial_phase", [0.0] * NUM_PHASES).value)
-        tolerance = float(self.declare_parameter("period_tolerance", 0.004).value)
-        robot = load_robot_config(self.declare_parameter("robot_config", "").value or None)
+        period = float(declare(self, "period", 0.02, "[s] integration step of the phases and the "
+                               "joint_targets period (5 steps per 0.1 s control period)", 0.001, 0.1))
+        timeout = float(declare(self, "velocity_timeout", 0.3, "[s] no phase_velocity for this long: "
+                                "ramp the phase velocities to zero and hold", 0.01, 10.0))
+        ramp = float(declare(self, "ramp_time", 0.5, "[s] ramp from the largest phase velocity to zero",
+                             0.01, 10.0))
+        initial = tuple(float(v) for v in declare(self, "initial_phase", [0.0] * NUM_PHASES,
+                                                  "[rad] phases at start, order LF LH RF RH S"))
+        tolerance = float(declare(self, "period_tolerance", 0.004, "[s] warn when the mean TG period "
+                                  "drifts from `period` by more", 0.0, 1.0))
+        robot = load_robot_config(declare(self, "robot_config", "", "robot YAML with the target margin "
+                                          "and max_rate; empty: the repository's config/robot.yaml") or None)
         lower, upper = target_bounds(robot.targets.margin)
         self.tg = PhaseGenerator(TgSettings(period, timeout, ramp, initial, lower, upper,
                                             robot.targets.max_rate))

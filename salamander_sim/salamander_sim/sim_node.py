@@ -3,7 +3,8 @@
 It is the graph's clock: every tick it advances whole sim slices (SimRunner, the training
 model and config/robot.yaml) and publishes /clock, so the other nodes, with use_sim_time, run
 their 0.1 s / 0.02 s timers on sim time. Its own timer therefore runs on the steady clock, and
-real_time_factor > 1 makes the whole graph run faster than real time.
+real_time_factor > 1 makes the whole graph run faster than real time. `viewer: true` opens
+MuJoCo's passive viewer on the simulated robot where a display exists (salamander_sim.viewer).
 """
 
 import sys
@@ -23,6 +24,8 @@ from salamander.constants import JOINT_NAMES
 from salamander.robot import load_robot_config
 from salamander.sim_runner import RealTimePacer, SimRunner
 from salamander_msgs.msg import GirdlePositions
+from salamander_policy.parameters import declare
+from salamander_sim.viewer import SimViewer
 
 # Newest sample only, RELIABLE so any subscriber matches (rclpy's own /clock subscription is
 # BEST_EFFORT, which a reliable publisher serves too); same profile as salamander_policy.qos.
@@ -35,11 +38,22 @@ class SimNode(Node):
     def __init__(self) -> None:
         """Read parameters once, build the settled robot, publish the initial state."""
         super().__init__("sim_node")
-        config = load_robot_config(self.declare_parameter("robot_config", "").value or None)
-        rtf = float(self.declare_parameter("real_time_factor", 1.0).value)
-        slice_dt = float(self.declare_parameter("sim_slice", 0.01).value)
-        state_rate = float(self.declare_parameter("state_rate", 100.0).value)
+        config = load_robot_config(declare(self, "robot_config", "", "robot YAML (physics, actuators); "
+                                           "empty: the repository's config/robot.yaml") or None)
+        rtf = float(declare(self, "real_time_factor", 1.0, "sim seconds per wall-clock second "
+                            "(a large value: as fast as the machine can)", 0.01, 10000.0))
+        slice_dt = float(declare(self, "sim_slice", 0.01, "[s] sim time advanced per step and "
+                                 "/clock resolution; a whole number of physics timesteps", 0.001, 0.1))
+        state_rate = float(declare(self, "state_rate", 100.0, "[Hz, sim time] joint_states and "
+                                   "sim/girdle_positions", 1.0, 1000.0))
         self.runner = SimRunner(config, slice_dt)
+        self.viewer = None
+        if bool(declare(self, "viewer", False, "open MuJoCo's passive viewer where a display exists")):
+            self.viewer, note = SimViewer.open(self.runner.sim.model, self.runner.sim.data[0])
+            if self.viewer is None:
+                self.get_logger().warning(note)
+            else:
+                self.get_logger().info(note)
         self.pacer = RealTimePacer(rtf, slice_dt)
         self.state_every = max(1, round(1.0 / (state_rate * slice_dt)))
         self.slice_ns = round(slice_dt * 1e9)
@@ -71,6 +85,9 @@ class SimNode(Node):
                 self.publish_state()
         if due:
             self.publish_clock()
+            if self.viewer is not None and not self.viewer.sync():
+                self.get_logger().info("viewer closed; the simulation goes on")
+                self.viewer = None
         if self.pacer.dropped > self.dropped:
             self.dropped = self.pacer.dropped
             self.get_logger().warning(f"cannot keep up: {self.dropped} slices dropped, sim behind "
@@ -103,6 +120,8 @@ def main(args: list[str] | None = None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        if node.viewer is not None:
+            node.viewer.close()
         node.runner.close()
         node.destroy_node()
         rclpy.try_shutdown()

@@ -2,7 +2,7 @@
 
 Anything a user can type into `ros2 topic pub` reaches the policy node, so every field is
 checked here, and a bad command yields a reason instead of an exception: the node logs the
-reason and keeps the last valid command in force (shared/INTERFACES.md).
+reason and keeps the last valid command in force (docs/INTERFACES.md).
 """
 
 import math

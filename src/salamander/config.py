@@ -21,6 +21,50 @@ class ConfigError(ValueError):
     """A configuration file that cannot be used; the message names the file and the key."""
 
 
+def _check_union(value: Any, hint: Any, where: str) -> Any:
+    args = typing.get_args(hint)
+    if value is None and type(None) in args:
+        return None
+    errors = []
+    for arg in (a for a in args if a is not type(None)):
+        try:
+            return _check(value, arg, where)
+        except ConfigError as err:
+            errors.append(str(err))
+    raise ConfigError(errors[0])
+
+
+def _check_sequence(value: Any, hint: Any, where: str) -> Any:
+    if not isinstance(value, list | tuple):
+        raise ConfigError(f"{where}: expected a list, got {type(value).__name__}")
+    (item,) = typing.get_args(hint)[:1]
+    items = [_check(v, item, f"{where}[{i}]") for i, v in enumerate(value)]
+    return tuple(items) if typing.get_origin(hint) is tuple else items
+
+
+def _check_mapping(value: Any, hint: Any, where: str) -> Any:
+    if not isinstance(value, dict):
+        raise ConfigError(f"{where}: expected a mapping, got {type(value).__name__}")
+    _, vt = typing.get_args(hint)
+    return {str(k): _check(v, vt, f"{where}.{k}") for k, v in value.items()}
+
+
+def _check_float(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ConfigError(f"{where}: expected a number, got {value!r}")
+    if not math.isfinite(value):
+        raise ConfigError(f"{where}: must be finite, got {value!r}")
+    return float(value)
+
+
+def _check_scalar(value: Any, hint: type, where: str) -> Any:
+    """int, bool and str: exactly that type (a bool is not an int here, an int not a bool)."""
+    names = {int: "an integer", bool: "true or false", str: "a string"}
+    if isinstance(value, bool) != (hint is bool) or not isinstance(value, hint):
+        raise ConfigError(f"{where}: expected {names[hint]}, got {value!r}")
+    return value
+
+
 def _check(value: Any, hint: Any, where: str) -> Any:
     """Convert `value` to type `hint` or raise ConfigError naming `where`."""
     origin = typing.get_origin(hint)
@@ -29,45 +73,15 @@ def _check(value: Any, hint: Any, where: str) -> Any:
             raise ConfigError(f"{where}: expected a mapping, got {type(value).__name__}")
         return _build(hint, value, where)
     if origin in (typing.Union, types.UnionType):
-        args = typing.get_args(hint)
-        if value is None and type(None) in args:
-            return None
-        errors = []
-        for arg in (a for a in args if a is not type(None)):
-            try:
-                return _check(value, arg, where)
-            except ConfigError as err:
-                errors.append(str(err))
-        raise ConfigError(errors[0])
+        return _check_union(value, hint, where)
     if origin in (list, tuple):
-        if not isinstance(value, list | tuple):
-            raise ConfigError(f"{where}: expected a list, got {type(value).__name__}")
-        (item,) = typing.get_args(hint)[:1]
-        items = [_check(v, item, f"{where}[{i}]") for i, v in enumerate(value)]
-        return tuple(items) if origin is tuple else items
+        return _check_sequence(value, hint, where)
     if origin is dict:
-        if not isinstance(value, dict):
-            raise ConfigError(f"{where}: expected a mapping, got {type(value).__name__}")
-        _, vt = typing.get_args(hint)
-        return {str(k): _check(v, vt, f"{where}.{k}") for k, v in value.items()}
+        return _check_mapping(value, hint, where)
     if hint is float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ConfigError(f"{where}: expected a number, got {value!r}")
-        if not math.isfinite(value):
-            raise ConfigError(f"{where}: must be finite, got {value!r}")
-        return float(value)
-    if hint is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{where}: expected an integer, got {value!r}")
-        return value
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise ConfigError(f"{where}: expected true or false, got {value!r}")
-        return value
-    if hint is str:
-        if not isinstance(value, str):
-            raise ConfigError(f"{where}: expected a string, got {value!r}")
-        return value
+        return _check_float(value, where)
+    if hint in (int, bool, str):
+        return _check_scalar(value, hint, where)
     if hint is Any:
         return value
     raise TypeError(f"unsupported config type {hint} at {where}")

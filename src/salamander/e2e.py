@@ -7,7 +7,8 @@ apply, with the previous joint action, so that the policy knows where its servos
 
 import numpy as np
 
-from salamander.constants import CTRL_DT, NUM_JOINTS, STACK_LENGTH, TG_AMPLITUDE
+from salamander import symmetry
+from salamander.constants import CTRL_DT, NUM_JOINTS, NUM_LEGS, STACK_LENGTH, TG_AMPLITUDE
 from salamander.stacks import PoseStack
 from salamander.tg import rest_posture
 
@@ -15,8 +16,16 @@ from salamander.tg import rest_posture
 class JointController:
     """Batched state of the end-to-end baseline (same interface as PhaseController)."""
 
+    action_space = "joint"
     obs_dim = 6 + NUM_JOINTS
     action_dim = NUM_JOINTS
+    observation_layout = (("command", 3), ("pose_change", 3), ("last_action", NUM_JOINTS))
+    action_scale = TG_AMPLITUDE  # joint target = rest posture + scale * clip(a, -clip, clip)
+    action_clip = 1.0
+    has_phases = False
+    rewards_coverage = False  # no phases, nothing to cover
+    observation_matrix = staticmethod(symmetry.e2e_observation_matrix)
+    action_matrix = staticmethod(symmetry.joint_matrix)
 
     def __init__(self, num: int, dt: float = CTRL_DT, stack_length: int = STACK_LENGTH):
         self.num = num
@@ -32,16 +41,24 @@ class JointController:
         self.prev_action[ids] = 0.0
         self.poses.reset(ids, pose)
 
+    def set_command(self, command: np.ndarray, ids: np.ndarray | None = None) -> None:
+        """Switch the command of robots `ids` (all: None) in place."""
+        self.command[slice(None) if ids is None else ids] = command
+
     def coverage(self) -> np.ndarray:
-        return np.zeros((self.num, 4))
+        return np.zeros((self.num, NUM_LEGS))
+
+    def extra_reward_terms(self) -> dict[str, np.ndarray]:
+        """The action-smoothing penalty -||a_t - a_{t-1}||^2 the paper adds to this baseline."""
+        return {"smoothness": -self.smoothness()}
 
     def observe(self) -> np.ndarray:
         return np.concatenate([self.command, self.poses.change(), self.action], axis=1)
 
     def act(self, action: np.ndarray) -> np.ndarray:
         self.prev_action = self.action
-        self.action = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
-        return rest_posture() + TG_AMPLITUDE * self.action
+        self.action = np.clip(np.asarray(action, dtype=float), -self.action_clip, self.action_clip)
+        return rest_posture() + self.action_scale * self.action
 
     def record(self, pose: np.ndarray) -> None:
         self.poses.push(pose)

@@ -14,8 +14,7 @@ from tensordict import TensorDict
 
 from salamander import symmetry
 from salamander.constants import CTRL_DT, EPISODE_STEPS, RESET_HEIGHT, SETTLE_TIME
-from salamander.controller import PhaseController
-from salamander.e2e import JointController
+from salamander.controllers import CONTROLLERS, controller_class
 from salamander.pose import body_pose_from_girdles
 from salamander.reward import TERMS, RewardConfig, reward_terms, total_reward, weights_length_problem
 from salamander.robot import Robot, RobotConfig
@@ -44,8 +43,8 @@ class EnvConfig:
             yield "threads", f"must be >= 1, got {self.threads}"
         if self.episode_steps < 1:
             yield "episode_steps", f"must be >= 1, got {self.episode_steps}"
-        if self.action_space not in ("phase", "joint"):
-            yield "action_space", f"must be 'phase' or 'joint', got {self.action_space!r}"
+        if self.action_space not in CONTROLLERS:
+            yield "action_space", f"must be one of {', '.join(CONTROLLERS)}, got {self.action_space!r}"
         if self.settle_time < 0 or self.reset_height <= 0:
             yield "settle_time", "settle_time must be >= 0 and reset_height > 0"
 
@@ -62,23 +61,20 @@ class SalamanderEnv(VecEnv):
         self.robot = Robot(robot_cfg)
         self.sim = BatchSim(self.robot, cfg.num_envs, self.robot.n_substeps(CTRL_DT), cfg.threads)
         self.settle_steps = round(cfg.settle_time / self.robot.model.opt.timestep)
-        controller = PhaseController if cfg.action_space == "phase" else JointController
+        controller = controller_class(cfg.action_space)
         self.controller = controller(cfg.num_envs)
         self.num_actions = self.controller.action_dim
         self.rng = np.random.default_rng(seed)
         self.sampler = EpisodeSampler(cfg.num_envs, self.rng, gaits)
         self.gait = np.zeros(cfg.num_envs, dtype=np.int64)
         self.reward = self._training_reward(cfg)
+        self.extra_weights = {"smoothness": cfg.smoothness_weight}  # a controller's extra terms
         self.episode_length_buf = torch.zeros(cfg.num_envs, dtype=torch.long)
         self._episode_sums = {k: np.zeros(cfg.num_envs) for k in (*TERMS, "total", "no_coverage")}
-        obs_matrix = (symmetry.observation_matrix if cfg.action_space == "phase"
-                      else symmetry.e2e_observation_matrix)
-        act_matrix = (symmetry.action_matrix if cfg.action_space == "phase"
-                      else symmetry.joint_matrix)
-        self.symmetry_obs = torch.tensor(np.stack([obs_matrix(g) for g in symmetry.GROUP]),
-                                         dtype=torch.float32)
-        self.symmetry_actions = torch.tensor(np.stack([act_matrix(g) for g in symmetry.GROUP]),
-                                             dtype=torch.float32)
+        self.symmetry_obs = torch.tensor(
+            np.stack([controller.observation_matrix(g) for g in symmetry.GROUP]), dtype=torch.float32)
+        self.symmetry_actions = torch.tensor(
+            np.stack([controller.action_matrix(g) for g in symmetry.GROUP]), dtype=torch.float32)
         self.reset_envs(np.arange(cfg.num_envs))
 
     @staticmethod
@@ -89,7 +85,7 @@ class SalamanderEnv(VecEnv):
         if (problem := weights_length_problem(cfg.reward.weights)) is not None:
             raise ValueError(f"reward weights: {problem}")
         weights = [float(w) for w in cfg.reward.weights]
-        if not cfg.coverage_reward or cfg.action_space == "joint":
+        if not cfg.coverage_reward or not controller_class(cfg.action_space).rewards_coverage:
             weights[TERMS.index("coverage")] = 0.0
         return replace(cfg.reward, weights=weights)
 
@@ -117,9 +113,9 @@ class SalamanderEnv(VecEnv):
         terms = reward_terms(self.controller.command, self.controller.poses.change(),
                              self.controller.coverage(), self.reward)
         reward = total_reward(terms, self.reward.weights)
-        if self.cfg.action_space == "joint":
-            terms["smoothness"] = -self.controller.smoothness()
-            reward = reward + self.cfg.smoothness_weight * terms["smoothness"]
+        for name, value in self.controller.extra_reward_terms().items():
+            terms[name] = value
+            reward = reward + self.extra_weights[name] * value
         full = total_reward(terms, self.cfg.reward.weights)
         no_cov = full - self.cfg.reward.weights[TERMS.index("coverage")] * terms["coverage"]
         for k in TERMS:

@@ -58,6 +58,21 @@ def gait(number: int) -> Gait:
     return GAITS[number - 1]
 
 
+def find_gait(text: str) -> Gait:
+    """Repertoire gait by number ('3') or name ('left_lateral', any case); ValueError otherwise.
+
+    What a person types at a command line: the names are the ones of this table, so every tool
+    that accepts a gait by name accepts the same names.
+    """
+    key = text.strip().lower()
+    if key.isdigit():
+        return gait(int(key))
+    for g in GAITS:
+        if g.name == key:
+            return g
+    raise ValueError(f"unknown gait {text!r}: a number 1..{len(GAITS)} or a name of the repertoire")
+
+
 def gaits_in(category: str) -> tuple[Gait, ...]:
     """Gaits of one category, in gait-number order."""
     return tuple(g for g in GAITS if g.category == category)

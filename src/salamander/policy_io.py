@@ -13,6 +13,9 @@ module for it, so deployment and training agree on what the policy means.
 
 import json
 import math
+import pickle
+import re
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,6 +25,7 @@ from rsl_rl.modules import MLP
 from rsl_rl.modules.distribution import BetaDistribution
 
 import salamander.constants as C  # noqa: N812 - short alias for many constants
+from salamander.controllers import CONTROLLERS, controller_class
 
 FORMAT = "salamander-policy"
 VERSION = 1
@@ -40,8 +44,8 @@ class PolicyFileError(RuntimeError):
 
 
 def expected_metadata(action_space: str) -> dict:
-    """The fields a policy must carry for this build of the controller."""
-    phase = action_space == "phase"
+    """The fields a policy must carry for this build of the controller of `action_space`."""
+    controller = controller_class(action_space)
     return {
         "format": FORMAT,
         "version": VERSION,
@@ -49,13 +53,40 @@ def expected_metadata(action_space: str) -> dict:
         "joint_names": list(C.JOINT_NAMES),
         "body_parts": list(C.BODY_PARTS),
         "control_period": C.CTRL_DT,
-        "action_scale": C.OMEGA_MAX if phase else C.TG_AMPLITUDE,
-        "action_clip": C.OMEGA_MAX if phase else 1.0,
+        "action_scale": controller.action_scale,
+        "action_clip": controller.action_clip,
         "stack_length": C.STACK_LENGTH,
-        "observation_layout": ([list(b) for b in C.OBS_LAYOUT] if phase else
-                               [["command", 3], ["pose_change", 3], ["last_action", C.NUM_JOINTS]]),
+        "observation_layout": [list(b) for b in controller.observation_layout],
         "tg": {"amplitude": C.TG_AMPLITUDE, "offset": C.TG_OFFSET},
     }
+
+
+def _pickled_global(err: Exception) -> str:
+    """The Python object a weights-only load refused (e.g. ` (mymodule.MyClass)`), if torch
+    names it.
+    """
+    found = re.search(r"GLOBAL ([\w.]+)", str(err))
+    return f" ({found.group(1)})" if found else ""
+
+
+def _load_tensors(path: Path, what: str) -> object:
+    """`torch.load(path, weights_only=True)` with a message that says why a file is refused.
+
+    torch's own message for any non-tensor content suggests loading again with weights_only
+    off, which would run code from the file; a file that needs pickle is refused here instead.
+    """
+    try:
+        return torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as err:  # torch raises many types for truncated or foreign files
+        if not zipfile.is_zipfile(path):
+            raise PolicyFileError(f"{path}: not a {what} (not a file that torch.save writes)") from None
+        if isinstance(err, pickle.UnpicklingError):
+            raise PolicyFileError(
+                f"{path}: the {what} holds a pickled Python object{_pickled_global(err)}, not only "
+                "tensors and plain data; refused, since unpickling runs code from the file") from None
+        reason = str(err).strip().splitlines()[0][:200] if str(err).strip() else ""
+        raise PolicyFileError(f"{path}: not a readable {what} ({err.__class__.__name__}: {reason})"
+                              ) from None
 
 
 def load_checkpoint(path: str | Path) -> dict:
@@ -63,11 +94,7 @@ def load_checkpoint(path: str | Path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise PolicyFileError(f"{path}: checkpoint not found")
-    try:
-        ckpt = torch.load(path, map_location="cpu", weights_only=True)
-    except Exception as err:  # torch raises many types for truncated or foreign files
-        raise PolicyFileError(f"{path}: not a readable training checkpoint ({err.__class__.__name__}: "
-                              f"{str(err).splitlines()[0][:200]})") from None
+    ckpt = _load_tensors(path, "training checkpoint")
     if not isinstance(ckpt, dict) or "actor_state_dict" not in ckpt:
         raise PolicyFileError(f"{path}: not an rsl-rl checkpoint (no actor_state_dict)")
     return ckpt
@@ -172,27 +199,41 @@ def _compare(meta: dict, expected: dict, source: Path) -> None:
             raise PolicyFileError(f"{source}: metadata '{key}' is {got!r}, this controller needs {want!r}")
 
 
-def load_policy(path: str | Path) -> Policy:
-    """Load a policy directory (or its policy.json), refusing foreign or mismatched files."""
+def policy_directory(path: str | Path) -> Path:
+    """The policy directory of `path`: the directory itself or the one holding its policy.json."""
     path = Path(path)
-    directory = path.parent if path.suffix == ".json" else path
-    meta_path, weights_path = directory / METADATA_FILE, directory / WEIGHTS_FILE
-    for p in (meta_path, weights_path):
-        if not p.is_file():
-            raise PolicyFileError(f"{p}: policy file not found")
+    return path.parent if path.suffix == ".json" else path
+
+
+def read_metadata(path: str | Path) -> dict:
+    """The checked policy.json of a policy directory (or of the file itself); every loader of a
+    policy file format goes through here, so all of them refuse the same mismatches.
+    """
+    meta_path = policy_directory(path) / METADATA_FILE
+    if not meta_path.is_file():
+        raise PolicyFileError(f"{meta_path}: policy file not found")
     try:
         meta = json.loads(meta_path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
         raise PolicyFileError(f"{meta_path}: not valid JSON ({err})") from None
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
         raise PolicyFileError(f"{meta_path}: not a {FORMAT} metadata file")
-    if meta.get("action_space") not in ("phase", "joint"):
+    if meta.get("action_space") not in CONTROLLERS:
         raise PolicyFileError(f"{meta_path}: unknown action_space {meta.get('action_space')!r}")
     _compare(meta, expected_metadata(meta["action_space"]), meta_path)
     if meta.get("distribution", GAUSSIAN) not in DISTRIBUTIONS:
         raise PolicyFileError(f"{meta_path}: unknown action distribution {meta['distribution']!r}")
+    return meta
+
+
+def load_policy(path: str | Path) -> Policy:
+    """Load a policy directory (or its policy.json), refusing foreign or mismatched files."""
+    weights_path = policy_directory(path) / WEIGHTS_FILE
+    meta = read_metadata(path)
+    if not weights_path.is_file():
+        raise PolicyFileError(f"{weights_path}: policy file not found")
+    state = _load_tensors(weights_path, "policy weights file")
     try:
-        state = torch.load(weights_path, map_location="cpu", weights_only=True)
         net = _net(meta)
         net.load_state_dict(state)
     except Exception as err:

@@ -9,17 +9,18 @@ no command yet, stale inputs, a clock that jumps back, a command switch.
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from salamander.constants import NUM_PHASES
 from salamander.controller import PhaseController
 from salamander.gaits import is_stop
+from salamander.pose_guard import PoseGuard
+from salamander.resources import data_path
 
 ZERO = np.zeros(NUM_PHASES)
-DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "default"
-"""The repository's shipped policy (shared/INTERFACES.md), used unless a node is told otherwise."""
+DEFAULT_POLICY = data_path("policies", "default")
+"""The repository's shipped policy (docs/INTERFACES.md), used unless a node is told otherwise."""
 
 
 @dataclass(frozen=True)
@@ -42,6 +43,7 @@ class PolicyRunner:
         self.pose_timeout = pose_timeout
         self.reset_on_command = reset_on_command
         self.controller = PhaseController(1)
+        self.pose_guard = PoseGuard()
         self.command: np.ndarray | None = None
         self._pose: tuple[np.ndarray, float] | None = None
         self._phase: tuple[np.ndarray, float] | None = None
@@ -55,11 +57,20 @@ class PolicyRunner:
         if self.command is None or not np.array_equal(command, self.command):
             self._needs_reset = self._needs_reset or self.reset_on_command
         self.command = command
-        self.controller.command[0] = command
+        self.controller.set_command(command[None])
 
-    def on_pose(self, pose: np.ndarray, now: float) -> None:
-        """Planar body pose (x, y, yaw) received at `now`."""
-        self._pose = (np.asarray(pose, dtype=float), now)
+    def on_pose(self, pose: np.ndarray, now: float) -> str | None:
+        """Planar body pose (x, y, yaw) received at `now`; returns why it was rejected, or None.
+
+        A non-finite pose or one farther from the last accepted pose than the robot can move
+        (salamander.pose_guard) is dropped: the last good pose ages, and once it is older than
+        the timeout `tick` treats the inputs as stale, exactly as when no pose comes at all.
+        """
+        pose = np.asarray(pose, dtype=float)
+        reason = self.pose_guard.check(pose, now)
+        if reason is None:
+            self._pose = (pose, now)
+        return reason
 
     def on_phase(self, phase: np.ndarray, now: float) -> None:
         """The TG's current phases received at `now`."""
@@ -72,6 +83,14 @@ class PolicyRunner:
     def _age(sample: tuple[np.ndarray, float] | None, now: float) -> str:
         return "never received" if sample is None else f"{now - sample[1]:.2f} s old"
 
+    def _pose_age(self, now: float) -> str:
+        """The pose's age, and what the guard rejected since the last good pose."""
+        age = self._age(self._pose, now)
+        guard = self.pose_guard
+        if guard.streak:
+            age += f", {guard.streak} rejected since, last: {guard.last_reason}"
+        return age
+
     def tick(self, now: float) -> Tick:
         """One control period at time `now`.
 
@@ -83,6 +102,7 @@ class PolicyRunner:
         notes: list[str] = []
         if self._last_tick is not None and now < self._last_tick:
             self._pose = self._phase = None
+            self.pose_guard.reset()
             self._needs_reset = True
             notes.append(f"clock jumped back from {self._last_tick:.3f} s to {now:.3f} s: stacks reset")
         self._last_tick = now
@@ -90,7 +110,7 @@ class PolicyRunner:
             return Tick(None, "standby", _join(notes))
         if not (self._fresh(self._pose, now) and self._fresh(self._phase, now)):
             if not self._stale:
-                notes.append(f"stale inputs (body_pose {self._age(self._pose, now)}, phase_state "
+                notes.append(f"stale inputs (body_pose {self._pose_age(now)}, phase_state "
                              f"{self._age(self._phase, now)}; timeout {self.pose_timeout} s): "
                              "publishing zero phase velocities")
             self._stale = True
@@ -105,10 +125,10 @@ class PolicyRunner:
             c.reset(np.array([0]), phase[None], pose[None], self.command[None])
             self._needs_reset = False
         else:
-            c.phase[0] = phase
+            c.set_phase(phase[None])
             c.record(pose[None])
-        c.act(self.policy(c.observe()))
-        return Tick(c.omega[0].copy(), "stop" if is_stop(self.command) else "walk", _join(notes))
+        omega = c.phase_velocity(self.policy(c.observe()))  # the TG node integrates them
+        return Tick(omega[0].copy(), "stop" if is_stop(self.command) else "walk", _join(notes))
 
 
 def _join(notes: list[str]) -> str | None:

@@ -1,6 +1,6 @@
 """Planar body pose from the two girdles, and pose change between two poses.
 
-The body frame (shared/INTERFACES.md): origin midway between the girdles, x from the hind girdle
+The body frame (docs/INTERFACES.md): origin midway between the girdles, x from the hind girdle
 toward the front girdle, z up. The mocap node and the simulator both call `body_pose_from_girdles`,
 so the pose that training saw is the pose that deployment computes.
 """

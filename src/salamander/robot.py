@@ -20,10 +20,11 @@ from salamander.constants import (
     TG_AMPLITUDE,
     TG_OFFSET,
 )
+from salamander.resources import data_path
 
 MODEL_DIR = Path(str(resources.files("salamander") / "model"))
 SCENE_XML = MODEL_DIR / "scene.xml"
-REPO_CONFIG = Path(__file__).resolve().parents[2] / "config" / "robot.yaml"
+REPO_CONFIG = data_path("config", "robot.yaml")
 
 
 @dataclass(frozen=True)

@@ -1,39 +1,51 @@
-"""Command line of the offline tool: train, eval, plot, export, bench, model, experiment."""
+"""Command line of the offline tool: train, eval, plot, export, render, bench, model, experiment."""
 
 import argparse
 import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from salamander_train.presets import TrainConfig
 
 # Idle OpenMP threads of torch must sleep, not spin: they share the cores with MuJoCo's worker
 # threads, and spinning made a training run 3x slower whenever anything else ran (measured).
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
-def _train(args: argparse.Namespace) -> None:
+def _configured(args: argparse.Namespace) -> "TrainConfig":
+    """The preset with the command line's ablation flags and overrides, validated again as a
+    whole (an override can break a rule that spans keys, e.g. mini-batches per batch).
+    """
     import dataclasses
 
-    from salamander_train.presets import load_preset
-    from salamander_train.train import train
+    from salamander_train.presets import load_preset, revalidate
 
     cfg = load_preset(args.preset)
-    env = cfg.env
+    env_changes = {"num_envs": args.num_envs, "threads": args.threads}
+    env_changes = {k: v for k, v in env_changes.items() if v is not None}
     if args.no_coverage:
-        env = dataclasses.replace(env, coverage_reward=False)
+        env_changes["coverage_reward"] = False
     if args.e2e:
-        env = dataclasses.replace(env, action_space="joint")
-    if args.num_envs:
-        env = dataclasses.replace(env, num_envs=args.num_envs)
-    if args.threads:
-        env = dataclasses.replace(env, threads=args.threads)
-    cfg = dataclasses.replace(cfg, env=env, augmentation=cfg.augmentation and not args.no_augmentation)
-    if args.steps_per_env:
-        cfg = dataclasses.replace(cfg, runner=dataclasses.replace(
-            cfg.runner, num_steps_per_env=args.steps_per_env))
+        env_changes["action_space"] = "joint"
+    runner = cfg.runner
+    if args.steps_per_env is not None:
+        runner = dataclasses.replace(runner, num_steps_per_env=args.steps_per_env)
+    cfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, **env_changes), runner=runner,
+                              augmentation=cfg.augmentation and not args.no_augmentation)
+    return revalidate(cfg, f"preset {args.preset} with the command-line overrides")
+
+
+def _train(args: argparse.Namespace) -> None:
+    from salamander_train.train import train
+
+    cfg = _configured(args)
     variant = "e2e" if args.e2e else "ours"
     variant += "_nocov" if args.no_coverage else ""
     variant += "_noaug" if args.no_augmentation else ""
-    run_dir = Path(args.run_dir or f"runs/{args.preset}_{variant}_seed{args.seed}")
+    run_dir = Path(args.run_dir if args.run_dir is not None
+                   else f"runs/{args.preset}_{variant}_seed{args.seed}")
     final = train(cfg, run_dir, args.seed, args.resume, args.device, args.iterations,
                   preset=args.preset)
     print(final)
@@ -51,12 +63,15 @@ def _model(args: argparse.Namespace) -> None:
         mujoco.viewer.launch(mujoco.MjModel.from_xml_path(str(scene)))
 
 
-SUBCOMMAND_MODULES = ("evaluate", "plots", "export", "bench", "experiments")
+SUBCOMMAND_MODULES = ("evaluate", "plots", "export", "render", "bench", "experiments.cli")
 """Modules that each register one sub-command through add_parser(subparsers)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m salamander_train", description=__doc__)
+    # imported here, after OMP_WAIT_POLICY is set: the module imports torch
+    from salamander_train.cli import Parser, positive, random_seed, torch_device
+
+    p = Parser(prog="python -m salamander_train", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
 
     t = sub.add_parser("train", help="train a policy with PPO (rsl-rl-lib)")
@@ -64,14 +79,15 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--no-coverage", action="store_true", help="ablation: w_6 = 0")
     t.add_argument("--no-augmentation", action="store_true", help="ablation: no symmetry augmentation")
     t.add_argument("--e2e", action="store_true", help="end-to-end joint-angle baseline")
-    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--seed", type=random_seed, default=0)
     t.add_argument("--run-dir", default=None, help="default runs/<preset>_<variant>_seed<N>")
     t.add_argument("--resume", action="store_true", help="continue from the run's last checkpoint")
-    t.add_argument("--device", default="cpu", help="learner device, e.g. cuda:0")
-    t.add_argument("--iterations", type=int, default=None, help="override max_iterations")
-    t.add_argument("--num-envs", type=int, default=None, help="override env.num_envs")
-    t.add_argument("--threads", type=int, default=None, help="override env.threads (physics threads)")
-    t.add_argument("--steps-per-env", type=int, default=None, help="override num_steps_per_env")
+    t.add_argument("--device", type=torch_device, default="cpu", help="learner device, e.g. cuda:0")
+    t.add_argument("--iterations", type=positive(int), default=None, help="override max_iterations")
+    t.add_argument("--num-envs", type=positive(int), default=None, help="override env.num_envs")
+    t.add_argument("--threads", type=positive(int), default=None,
+                   help="override env.threads (physics threads)")
+    t.add_argument("--steps-per-env", type=positive(int), default=None, help="override num_steps_per_env")
     t.set_defaults(func=_train)
 
     m = sub.add_parser("model", help="print the scene file path (or --view it)")
@@ -86,8 +102,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from salamander_train.cli import cli_errors
+
     args = build_parser().parse_args(argv)
-    args.func(args)
+    with cli_errors():
+        args.func(args)
     return 0
 
 

@@ -14,6 +14,8 @@ import torch
 
 from salamander.env import EnvConfig, SalamanderEnv
 from salamander.sim import BatchSim
+from salamander_train.cli import check_output_file, positive
+from salamander_train.files import atomic_write_text
 
 
 def measure(num_envs: int, threads: int, steps: int) -> dict:
@@ -49,18 +51,18 @@ def measure(num_envs: int, threads: int, steps: int) -> dict:
 
 
 def run(args: argparse.Namespace) -> None:
+    check_output_file(args.json, "--json")
     result = measure(args.num_envs, args.threads, args.steps)
     for k, v in result.items():
         print(f"{k:>28}: {v}")
-    if args.json:
-        with open(args.json, "w") as f:
-            json.dump(result, f, indent=2)
+    if args.json is not None:
+        atomic_write_text(args.json, json.dumps(result, indent=2) + "\n")
 
 
 def add_parser(sub) -> None:
     b = sub.add_parser("bench", help="env throughput vs the raw MuJoCo ceiling")
-    b.add_argument("--num-envs", type=int, default=64)
-    b.add_argument("--threads", type=int, default=2)
-    b.add_argument("--steps", type=int, default=100, help="control steps per robot")
+    b.add_argument("--num-envs", type=positive(int), default=64)
+    b.add_argument("--threads", type=positive(int), default=2)
+    b.add_argument("--steps", type=positive(int), default=100, help="control steps per robot")
     b.add_argument("--json", default=None, help="also write the figures to this file")
     b.set_defaults(func=run)

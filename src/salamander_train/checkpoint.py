@@ -10,6 +10,7 @@ from pathlib import Path
 
 import yaml
 
+from salamander.controllers import CONTROLLERS
 from salamander.policy_io import (
     METADATA_FILE,
     WEIGHTS_FILE,
@@ -23,7 +24,7 @@ from salamander.policy_io import (
 )
 from salamander_train.training_record import write_training_record
 
-ACTION_SPACES: tuple[str, ...] = ("phase", "joint")
+ACTION_SPACES: tuple[str, ...] = tuple(CONTROLLERS)
 
 
 def _obs_dim(action_space: str) -> int:

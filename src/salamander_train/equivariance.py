@@ -13,20 +13,16 @@ from collections.abc import Callable
 import numpy as np
 
 from salamander import symmetry
+from salamander.controllers import controller_class
 
 ELEMENTS: tuple[symmetry.Element, ...] = symmetry.GROUP[1:]
 """g1, g2 and g1 o g2; the identity is equivariant by definition."""
 
 
 def representations(action_space: str) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """{element name: (observation matrix, action matrix)} for a 'phase' or 'joint' policy."""
-    if action_space == "phase":
-        obs, act = symmetry.observation_matrix, symmetry.action_matrix
-    elif action_space == "joint":
-        obs, act = symmetry.e2e_observation_matrix, symmetry.joint_matrix
-    else:
-        raise ValueError(f"unknown action space {action_space!r}")
-    return {g.name: (obs(g), act(g)) for g in ELEMENTS}
+    """{element name: (observation matrix, action matrix)} of the controller of `action_space`."""
+    controller = controller_class(action_space)
+    return {g.name: (controller.observation_matrix(g), controller.action_matrix(g)) for g in ELEMENTS}
 
 
 def equivariance_error(policy: Callable[[np.ndarray], np.ndarray], states: np.ndarray,

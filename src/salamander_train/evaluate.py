@@ -1,4 +1,4 @@
-"""`eval`: deterministic rollouts of a policy per gait, the INTERFACES.md metrics, JSON + table.
+"""`eval`: deterministic rollouts of a policy per gait, the docs/INTERFACES.md metrics, JSON + table.
 
 The paper evaluates tracking over 10 rollouts of 100 s (deviation angle, deviation distance) and
 cumulative reward over 25 s x 3 repetitions; one batch of rollouts serves both, the reward being
@@ -16,7 +16,7 @@ from salamander.constants import BODY_PARTS, GAIT_PERIOD, LEGS
 from salamander.gaits import GAITS
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
-from salamander_train.cli import cli_errors, fail
+from salamander_train.cli import check_output_file, cli_errors, positive, random_seed
 from salamander_train.files import atomic_write_text
 from salamander_train.rollout import Command, Rollouts, rollout, steps_for
 from salamander_train.success import success_block
@@ -187,12 +187,9 @@ def rounded(x):
 
 def run(args: argparse.Namespace) -> None:
     commands = [args.command] if args.command is not None else [Command.from_gait(n) for n in args.gaits]
-    if args.episodes < 1:
-        fail("--episodes must be >= 1")
-    if not (math.isfinite(args.duration) and args.duration > 0):
-        fail("--duration must be a positive number of seconds")
     t0 = time.perf_counter()
     with cli_errors():
+        check_output_file(args.json, "--json")
         doc = evaluate(args.checkpoint, commands, args.episodes, args.duration, args.seed, progress=True)
     wall = time.perf_counter() - t0
     doc["wall_clock_s"] = round(wall, 1)
@@ -202,7 +199,7 @@ def run(args: argparse.Namespace) -> None:
     print(success_lines(doc["success"]))
     print(f"eval: {len(commands)} command(s) x {args.episodes} episode(s) x {doc['duration_s']:g} s "
           f"in {wall:.1f} s wall-clock")
-    if args.json:
+    if args.json is not None:
         atomic_write_text(args.json, json.dumps(doc, indent=2) + "\n")
         print(f"wrote {args.json}")
 
@@ -212,11 +209,11 @@ def add_parser(sub) -> None:
     e.add_argument("--checkpoint", required=True,
                    help="training checkpoint model_*.pt, or an exported policy dir / its policy.json")
     e.add_argument("--gaits", type=parse_gaits, default=parse_gaits("all"), help="all, or e.g. 1,2,5")
-    e.add_argument("--episodes", type=int, default=10, help="rollouts per gait")
-    e.add_argument("--duration", type=float, default=100.0, help="seconds per rollout")
+    e.add_argument("--episodes", type=positive(int), default=10, help="rollouts per gait")
+    e.add_argument("--duration", type=positive(float), default=100.0, help="seconds per rollout")
     e.add_argument("--command", type=parse_command, default=None, metavar="HEADING,TURN",
                    help="one custom command instead of the repertoire (gait 0): heading in rad or "
                         "'none', turn -1/0/1")
-    e.add_argument("--seed", type=int, default=0, help="seeds the initial phases")
+    e.add_argument("--seed", type=random_seed, default=0, help="seeds the initial phases")
     e.add_argument("--json", default=None, metavar="OUT", help="write the metrics to this file")
     e.set_defaults(func=run)

@@ -1,4 +1,4 @@
-"""Evaluation metrics of recorded rollouts (shared/INTERFACES.md, `eval --json`).
+"""Evaluation metrics of recorded rollouts (docs/INTERFACES.md, `eval --json`).
 
 Pure functions of pose and reward arrays, batched over episodes, so that tests can check them
 against numbers worked out by hand. Directions are measured in the body frame at the start of the

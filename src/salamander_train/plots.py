@@ -3,7 +3,9 @@
 - `trajectories`: one subplot per gait category, every gait of it from the origin, arrows for
   body yaw at regular intervals, colour fading light -> dark with time (paper, Fig. "traj").
 - `phases`: phases of the five body parts while a command sequence is switched in place every
-  segment, background coloured by category (paper, Fig. "phase").
+  segment, background coloured by category (paper, Fig. "phase"); with `--gait`, the phases of
+  one command for one or more policies side by side, each leg's covered arc over the second half
+  printed in its panel (paper, Fig. "cov": Ours against w/o Cov. under the backward command).
 - `curves`: training reward curves from TensorBoard logs, mean +- half std over a window
   (paper, Fig. "rwd").
 The drawing functions take recorded arrays, not policies, so that `experiment report` draws the
@@ -17,13 +19,15 @@ from pathlib import Path
 
 import numpy as np
 
-from salamander.constants import BODY_PARTS
+from salamander.constants import BODY_PARTS, LEGS
+from salamander.controllers import controller_class
 from salamander.gaits import CATEGORIES, GAITS
 from salamander.pose import pose_change
 from salamander_train.checkpoint import load_any
-from salamander_train.cli import cli_errors, fail
+from salamander_train.cli import check_output_file, cli_errors, fail, positive, random_seed
 from salamander_train.evaluate import parse_gait_sequence
 from salamander_train.files import atomic_write
+from salamander_train.metrics import circular_span
 from salamander_train.rollout import Command, rollout, rollout_sequence
 from salamander_train.tb_scalars import read_scalars, smooth
 
@@ -110,6 +114,7 @@ def trajectories_figure(gaits: Sequence[int], pose: np.ndarray, dt: float, arrow
 
 
 def plot_trajectories(args: argparse.Namespace) -> None:
+    check_output_file(args.out, "--out")
     with cli_errors():
         policy = load_any(args.checkpoint)
     rec = rollout(policy, [Command.from_gait(g.number) for g in GAITS], 1, args.duration, args.seed)
@@ -162,14 +167,60 @@ def phase_sequence_figure(phase: np.ndarray, dt: float, sequence: Sequence[int])
     return fig
 
 
+PhaseColumn = tuple[str, np.ndarray, np.ndarray]
+"""(label, t (T+1,), phases (T+1, 5)) of one policy under one command."""
+
+
+def phase_columns_figure(columns: Sequence[PhaseColumn], title: str):
+    """One column per policy, one row per body part; each leg's panel names the arc its phase
+    covers over the second half (2 pi x the controller's coverage), the paper's reading of Fig.
+    "cov" (about 2 pi with the coverage reward, under 0.5 pi without).
+    """
+    plt = pyplot()
+    fig, axes = plt.subplots(len(BODY_PARTS), len(columns), figsize=(6 * len(columns), 8), sharex=True,
+                             squeeze=False)
+    for col, (label, t, phase) in enumerate(columns):
+        arcs = circular_span(phase[len(phase) // 2:])
+        for i, part in enumerate(BODY_PARTS):
+            ax = axes[i, col]
+            ax.plot(*wrap_breaks(t, phase[:, i]), color="k", lw=1.2)
+            phase_axis(ax)
+            ax.set_ylabel(f"φ {part}")
+            if part in LEGS:
+                ax.text(0.99, 0.9, f"arc {arcs[i] / np.pi:.2f}π", transform=ax.transAxes, ha="right",
+                        va="top", fontsize=8, bbox={"facecolor": "white", "alpha": 0.7, "lw": 0})
+        axes[0, col].set_title(label)
+        axes[-1, col].set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
 def plot_phases(args: argparse.Namespace) -> None:
-    sequence = [Command.from_gait(n) for n in args.sequence]
+    check_output_file(args.out, "--out")
+    checkpoints = args.checkpoint
+    labels = args.label or [str(c) for c in checkpoints]
+    if len(labels) != len(checkpoints):
+        fail(f"--label given {len(labels)} times for {len(checkpoints)} --checkpoint")
+    if args.gait is None and len(checkpoints) > 1:
+        fail("several --checkpoint need --gait (one command, policies side by side)")
     with cli_errors():
-        policy = load_any(args.checkpoint)
-    if policy.action_space != "phase":
-        fail(f"{args.checkpoint}: a {policy.action_space}-space policy has no phases to plot")
-    rec = rollout_sequence(policy, sequence, args.segment, args.seed)
-    save_figure(phase_sequence_figure(rec.phase[0], rec.dt, args.sequence), args.out)
+        policies = [load_any(c) for c in checkpoints]
+    for checkpoint, policy in zip(checkpoints, policies, strict=True):
+        if not controller_class(policy.action_space).has_phases:
+            fail(f"{checkpoint}: a {policy.action_space}-space policy has no phases to plot")
+    if args.gait is None:
+        sequence = [Command.from_gait(n) for n in args.sequence]
+        rec = rollout_sequence(policies[0], sequence, args.segment, args.seed)
+        save_figure(phase_sequence_figure(rec.phase[0], rec.dt, args.sequence), args.out)
+        return
+    command = Command.from_gait(args.gait)
+    columns = []
+    for label, policy in zip(labels, policies, strict=True):
+        rec = rollout(policy, [command], 1, args.duration, args.seed)
+        columns.append((label, np.arange(rec.steps + 1) * rec.dt, rec.phase[0]))
+    title = f"Phases under gait {command.gait} ({command.name}), {args.duration:g} s"
+    save_figure(phase_columns_figure(columns, title), args.out)
 
 
 Curve = tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
@@ -194,6 +245,7 @@ CURVE_TAGS = (("Train/mean_reward", "mean episode reward"),
 
 
 def plot_curves(args: argparse.Namespace) -> None:
+    check_output_file(args.out, "--out")
     plt = pyplot()
     runs = [Path(d) for d in args.run_dir]
     labels = args.label or [r.name for r in runs]
@@ -227,23 +279,29 @@ def add_parser(sub) -> None:
     t = modes.add_parser("trajectories", help="the seven-category trajectory figure")
     t.add_argument("--checkpoint", required=True, help="model_*.pt or an exported policy dir")
     t.add_argument("--out", required=True, help="output PNG")
-    t.add_argument("--duration", type=float, default=30.0, help="seconds per gait")
-    t.add_argument("--arrow-every", type=float, default=2.0, help="seconds between yaw arrows")
-    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--duration", type=positive(float), default=30.0, help="seconds per gait")
+    t.add_argument("--arrow-every", type=positive(float), default=2.0, help="seconds between yaw arrows")
+    t.add_argument("--seed", type=random_seed, default=0)
     t.set_defaults(func=plot_trajectories)
 
-    ph = modes.add_parser("phases", help="phase evolution over a command sequence")
-    ph.add_argument("--checkpoint", required=True, help="model_*.pt or an exported policy dir")
+    ph = modes.add_parser("phases", help="phase evolution over a command sequence, or of one command "
+                                         "for several policies side by side (--gait)")
+    ph.add_argument("--checkpoint", action="append", required=True,
+                    help="model_*.pt or an exported policy dir (repeatable with --gait)")
+    ph.add_argument("--label", action="append", default=None, help="column title per --checkpoint")
+    ph.add_argument("--gait", type=int, choices=range(1, len(GAITS) + 1), default=None, metavar="N",
+                    help="one command for every policy, side by side (e.g. 2: the paper's coverage figure)")
+    ph.add_argument("--duration", type=positive(float), default=25.0, help="seconds with --gait")
     ph.add_argument("--out", required=True, help="output PNG")
     ph.add_argument("--sequence", type=parse_gait_sequence, default=[1, 4, 2, 3, 5, 6],
                     help="gait numbers in order (default 1,4,2,3,5,6 as in the paper)")
-    ph.add_argument("--segment", type=float, default=15.0, help="seconds per command")
-    ph.add_argument("--seed", type=int, default=0)
+    ph.add_argument("--segment", type=positive(float), default=15.0, help="seconds per command")
+    ph.add_argument("--seed", type=random_seed, default=0)
     ph.set_defaults(func=plot_phases)
 
     c = modes.add_parser("curves", help="training reward curves from TensorBoard logs")
     c.add_argument("--run-dir", action="append", required=True, help="a run directory (repeatable)")
     c.add_argument("--label", action="append", default=None, help="legend label per --run-dir")
     c.add_argument("--out", required=True, help="output PNG")
-    c.add_argument("--window", type=int, default=20, help="smoothing window [iterations]")
+    c.add_argument("--window", type=positive(int), default=20, help="smoothing window [iterations]")
     c.set_defaults(func=plot_curves)

@@ -3,10 +3,13 @@
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from rsl_rl.utils import resolve_nn_activation
+
 from salamander import config
 from salamander.env import EnvConfig
+from salamander.resources import data_path
 
-PRESET_DIR = Path(__file__).resolve().parents[2] / "config" / "train"
+PRESET_DIR = data_path("config", "train")
 
 
 DISTRIBUTIONS: dict[str, str] = {"gaussian": "GaussianDistribution", "beta": "BetaDistribution"}
@@ -33,6 +36,8 @@ class NetConfig:
     def validate(self):
         if not self.hidden_dims or min(self.hidden_dims) < 1:
             yield "hidden_dims", "needs at least one positive width"
+        if (problem := activation_problem(self.activation)) is not None:
+            yield "activation", problem
         if self.distribution not in DISTRIBUTIONS:
             yield "distribution", f"must be one of {', '.join(DISTRIBUTIONS)}, got {self.distribution!r}"
         if self.init_std <= 0:
@@ -68,6 +73,17 @@ class PPOConfig:
             yield "schedule", f"must be 'fixed' or 'adaptive', got {self.schedule!r}"
         if not 0 < self.gamma <= 1:
             yield "gamma", f"must be in (0, 1], got {self.gamma}"
+        if not 0 <= self.lam <= 1:
+            yield "lam", f"must be in [0, 1], got {self.lam}"
+        for key in ("num_learning_epochs", "num_mini_batches"):
+            if getattr(self, key) < 1:
+                yield key, f"must be >= 1, got {getattr(self, key)}"
+        for key in ("clip_param", "learning_rate", "max_grad_norm", "desired_kl"):
+            if getattr(self, key) <= 0:
+                yield key, f"must be > 0, got {getattr(self, key)}"
+        for key in ("value_loss_coef", "entropy_coef"):
+            if getattr(self, key) < 0:
+                yield key, f"must be >= 0, got {getattr(self, key)}"
 
 
 @dataclass(frozen=True)
@@ -93,10 +109,46 @@ class TrainConfig:
     augmentation: bool = True
     notes: dict[str, str] = field(default_factory=dict)
 
+    def validate(self):
+        # rsl-rl splits each update's batch into mini-batches: fewer transitions than
+        # mini-batches would leave empty ones, which fail deep inside the update.
+        batch = self.env.num_envs * self.runner.num_steps_per_env
+        if self.ppo.num_mini_batches > batch:
+            yield "ppo.num_mini_batches", (f"must be <= env.num_envs x runner.num_steps_per_env "
+                                           f"({batch}), got {self.ppo.num_mini_batches}")
+
+
+def activation_problem(name: str) -> str | None:
+    """What is wrong with an activation name (None: rsl-rl resolves it), checked on load so that
+    a typo fails before a run directory exists, not inside rsl-rl's network constructor.
+    """
+    try:
+        resolve_nn_activation(name)
+    except ValueError as err:
+        return str(err)
+    return None
+
+
+def preset_path(name_or_path: str) -> Path:
+    """A shipped preset's file by name (`paper`, `cpu`), else the path itself."""
+    path = Path(name_or_path)
+    if path.suffix:
+        return path
+    path = PRESET_DIR / f"{name_or_path}.yaml"
+    if not path.is_file():
+        shipped = ", ".join(sorted(p.stem for p in PRESET_DIR.glob("*.yaml")))
+        raise config.ConfigError(f"unknown preset {name_or_path!r} (shipped: {shipped}; or a path "
+                                 "to a preset YAML)")
+    return path
+
 
 def load_preset(name_or_path: str) -> TrainConfig:
     """`paper`, `cpu`, or a path to a preset YAML."""
-    path = Path(name_or_path)
-    if not path.suffix:
-        path = PRESET_DIR / f"{name_or_path}.yaml"
-    return config.load(TrainConfig, path)
+    return config.load(TrainConfig, preset_path(name_or_path))
+
+
+def revalidate(cfg: TrainConfig, source: str) -> TrainConfig:
+    """`cfg` checked by the same rules as a loaded preset: for a preset changed after loading
+    (command-line overrides), whose dataclasses.replace skipped the load-time checks.
+    """
+    return config.from_dict(TrainConfig, config.to_dict(cfg), source)

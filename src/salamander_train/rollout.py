@@ -5,11 +5,12 @@ training (uniform random phases, settled rest posture), driven by the determinis
 body pose, phases, phase velocities and reward recorded. They run inside SalamanderEnv itself,
 one env slot per (command, episode), so the reset, the controller, the TG, the pose stack and the
 reward are the training code and not a copy of it. The episode length is one step longer than
-the rollout, so the env's automatic reset never fires.
+the rollout, so the env's automatic reset never fires. An optional `observe(env)` sees the env
+after the reset and after every step (what `render` draws frames from).
 """
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,6 +64,9 @@ class Command:
 CommandLike = Command | int | tuple[float | None, int]
 """A Command, a repertoire gait number, or a custom (heading or None, turn) pair."""
 
+Observer = Callable[[SalamanderEnv], None]
+"""Called with the env after the reset and after each control step; must not change it."""
+
 
 def as_command(c: CommandLike) -> Command:
     """Normalise a command given as a Command, a gait number or a (heading, turn) pair."""
@@ -111,18 +115,19 @@ def steps_for(duration: float, dt: float = CTRL_DT) -> int:
 
 def _set_commands(env: SalamanderEnv, commands: Sequence[Command]) -> None:
     """Switch commands in place: phases, stacks and physics carry on (no reset)."""
-    env.controller.command[:] = np.stack([c.vector for c in commands])
+    env.controller.set_command(np.stack([c.vector for c in commands]))
     env.gait[:] = [c.gait for c in commands]
 
 
 def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int, seed: int,
-              switches: dict[int, list[Command]], progress: bool = False) -> Rollouts:
+              switches: dict[int, list[Command]], progress: bool = False,
+              observe: Observer | None = None) -> Rollouts:
     n = len(commands)
     cfg = EnvConfig(num_envs=n, threads=THREADS, episode_steps=steps + 1,
                     action_space=policy.action_space)
     # The sampler needs repertoire numbers; a custom command is written over its placeholder.
     env = SalamanderEnv(cfg, seed=seed, gaits=[c.gait if c.gait != CUSTOM_GAIT else 1 for c in commands])
-    phased = hasattr(env.controller, "phase")
+    phased = env.controller.has_phases
     pose = np.empty((n, steps + 1, 3))
     phase = np.empty((n, steps + 1, env.num_actions)) if phased else None
     omega = np.empty((n, steps, env.num_actions)) if phased else None
@@ -134,6 +139,8 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
         pose[:, 0] = body_pose_from_girdles(env.sim.front, env.sim.hind)
         if phased:
             phase[:, 0] = env.controller.phase
+        if observe is not None:
+            observe(env)
         # disable=None: a bar only on a terminal, so logs of scripted runs stay clean.
         for t in tqdm(range(steps), desc="rollout", unit="step", file=sys.stderr,
                       disable=None if progress else True, leave=False):
@@ -148,6 +155,8 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
             if phased:
                 phase[:, t + 1] = env.controller.phase
                 omega[:, t] = env.controller.omega
+            if observe is not None:
+                observe(env)
     finally:
         env.close()
     return Rollouts(list(commands), episodes, env.controller.dt, pose, phase, omega, reward, command,
@@ -155,14 +164,14 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
 
 
 def rollout(policy: Policy, commands: Sequence[CommandLike], episodes: int, duration: float,
-            seed: int = 0, progress: bool = False) -> Rollouts:
+            seed: int = 0, progress: bool = False, observe: Observer | None = None) -> Rollouts:
     """`episodes` rollouts of `duration` s for every command, all robots in one batch."""
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     if not commands:
         raise ValueError("no commands to roll out")
     robots = [as_command(c) for c in commands for _ in range(episodes)]
-    return _simulate(policy, robots, episodes, steps_for(duration), seed, {}, progress)
+    return _simulate(policy, robots, episodes, steps_for(duration), seed, {}, progress, observe)
 
 
 def rollout_sequence(policy: Policy, sequence: Sequence[CommandLike], segment: float,

@@ -17,7 +17,9 @@ from rsl_rl.runners import OnPolicyRunner
 from tqdm import tqdm
 
 from salamander.env import SalamanderEnv
-from salamander.robot import load_robot_config
+from salamander.policy_io import PolicyFileError, load_checkpoint
+from salamander.robot import RobotConfig, load_robot_config
+from salamander_train.cli import UsageError
 from salamander_train.presets import TrainConfig
 from salamander_train.provenance import code_commit, code_dirty
 
@@ -47,6 +49,90 @@ def latest_checkpoint(run_dir: Path) -> Path | None:
     found = [(int(m.group(1)), p) for p in run_dir.glob("model_*.pt")
              if (m := re.fullmatch(r"model_(\d+)\.pt", p.name))]
     return max(found)[1] if found else None
+
+
+def run_dir_checkpoint(run_dir: Path, resume: bool) -> Path | None:
+    """The checkpoint to resume from (None for a new run); refuses a run directory that does not
+    fit the request before anything is written into it.
+    """
+    if run_dir.exists() and not run_dir.is_dir():
+        raise UsageError(f"--run-dir {run_dir}: exists and is not a directory")
+    checkpoint = latest_checkpoint(run_dir) if run_dir.is_dir() else None
+    if resume and checkpoint is None:
+        raise UsageError(f"--resume: no checkpoint model_*.pt in {run_dir}")
+    if not resume and checkpoint is not None:
+        raise UsageError(f"--run-dir {run_dir} already holds checkpoints; pass --resume or a new --run-dir")
+    return checkpoint
+
+
+def resolved_config(cfg: TrainConfig, robot_cfg: RobotConfig, preset: str | None, seed: int,
+                    device: str) -> dict:
+    """What config.yaml records, as the plain data that reading the file back gives."""
+    resolved = {"preset": preset, "train": dataclasses.asdict(cfg),
+                "robot": dataclasses.asdict(robot_cfg), "seed": seed, "device": device}
+    return yaml.safe_load(yaml.safe_dump(resolved, sort_keys=False))
+
+
+NOT_SETTINGS: tuple[str, ...] = ("preset", "train.notes", "device")
+"""config.yaml keys a resumed session may change: the preset's name or path (a renamed copy of
+the same settings trains the same), the preset's free-text notes, and the learner's device (a
+run started on a CPU may go on on a GPU).
+"""
+
+
+def config_differences(recorded: object, wanted: object, prefix: str = "") -> list[str]:
+    """Dotted keys (`train.ppo.learning_rate`, `train.network.hidden_dims`) whose values differ."""
+    if isinstance(recorded, dict) and isinstance(wanted, dict):
+        found = []
+        for key in list(recorded) + [k for k in wanted if k not in recorded]:
+            path = f"{prefix}.{key}" if prefix else str(key)
+            if key not in recorded or key not in wanted:
+                found.append(path)
+            else:
+                found += config_differences(recorded[key], wanted[key], path)
+        return found
+    return [] if recorded == wanted else [prefix or "<top level>"]
+
+
+def _lookup(data: object, dotted: str) -> object:
+    for key in dotted.split("."):
+        data = data.get(key, "<absent>") if isinstance(data, dict) else "<absent>"
+    return data
+
+
+def check_resume_config(run_dir: Path, resolved: dict) -> bool:
+    """Refuse to resume a run with other settings than it was trained with, naming each differing
+    key: one run directory must hold one experiment, and its config.yaml the settings of all its
+    checkpoints. Returns whether the run already has a config.yaml (it is then left as it is).
+    """
+    path = run_dir / "config.yaml"
+    if not path.is_file():
+        return False
+    try:
+        recorded = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise UsageError(f"--resume: {path} is not valid YAML ({str(err).splitlines()[0]})") from None
+    differing = [k for k in config_differences(recorded, resolved)
+                 if not any(k == n or k.startswith(n + ".") for n in NOT_SETTINGS)]
+    if differing:
+        shown = "; ".join(f"{k}: run {_lookup(recorded, k)!r}, now {_lookup(resolved, k)!r}"
+                          for k in differing[:4])
+        more = f" and {len(differing) - 4} more" if len(differing) > 4 else ""
+        raise UsageError(f"--resume: the settings differ from {path} ({shown}{more}); resume with the "
+                         "run's own settings or train into a new --run-dir")
+    return True
+
+
+def restore_runner(runner: OnPolicyRunner, ckpt: dict, source: Path) -> None:
+    """What OnPolicyRunner.load does once it has the checkpoint's dict, for a dict read with
+    weights_only=True: rsl-rl's own load unpickles whatever the file holds.
+    """
+    try:
+        if runner.alg.load(ckpt, None, True):
+            runner.current_learning_iteration = int(ckpt["iter"])
+    except (KeyError, RuntimeError, ValueError) as err:
+        reason = str(err).strip().splitlines()[0][:200] if str(err).strip() else type(err).__name__
+        raise PolicyFileError(f"{source}: does not fit this run's networks ({reason})") from None
 
 
 def _zero_output_bias(runner: OnPolicyRunner) -> None:
@@ -86,26 +172,23 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
     `preset` (the name or file it was loaded from) and the code's commit go into the run's
     records, so an exported policy can say what trained it.
     """
+    checkpoint = run_dir_checkpoint(run_dir, resume)
+    ckpt = load_checkpoint(checkpoint) if checkpoint is not None else None
+    robot_cfg = load_robot_config()
+    resolved = resolved_config(cfg, robot_cfg, preset, seed, device)
+    recorded = resume and check_resume_config(run_dir, resolved)
     run_dir.mkdir(parents=True, exist_ok=True)
-    checkpoint = latest_checkpoint(run_dir) if resume else None
-    if resume and checkpoint is None:
-        raise SystemExit(f"--resume: no checkpoint model_*.pt in {run_dir}")
-    if not resume and latest_checkpoint(run_dir) is not None:
-        raise SystemExit(f"{run_dir} already holds checkpoints; pass --resume or a new --run-dir")
+    if not recorded:
+        (run_dir / "config.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
     torch.manual_seed(seed)
     np.random.seed(seed)
-    robot_cfg = load_robot_config()
-    resolved = {"preset": preset, "train": dataclasses.asdict(cfg),
-                "robot": dataclasses.asdict(robot_cfg), "seed": seed, "device": device}
-    (run_dir / "config.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
     env = SalamanderEnv(cfg.env, robot_cfg, seed=seed)
     rcfg = runner_config(cfg)
-    log_file = open(run_dir / "train.log", "a")  # noqa: SIM115 - closed below
-    with contextlib.redirect_stdout(log_file):
+    with open(run_dir / "train.log", "a") as log_file, contextlib.redirect_stdout(log_file):
         runner = OnPolicyRunner(env, rcfg, log_dir=str(run_dir), device=device)
         start = 0
-        if checkpoint is not None:
-            runner.load(str(checkpoint), map_location=device)
+        if ckpt is not None:
+            restore_runner(runner, ckpt, checkpoint)
             start = runner.current_learning_iteration + 1
             runner.current_learning_iteration = start
         else:
@@ -116,6 +199,7 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         progress = _Progress(runner, start, total, steps_per_it)
         t0 = time.time()
         started_at = datetime.now(UTC).isoformat(timespec="seconds")
+        commit, dirty = code_commit(), code_dirty()  # the code this session starts with
         interrupted = False
         previous = signal.signal(signal.SIGTERM, _raise_interrupt)
         try:
@@ -129,15 +213,14 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         finally:
             signal.signal(signal.SIGTERM, previous)
             progress.bar.close()
-    log_file.close()
     elapsed = time.time() - t0
     final = latest_checkpoint(run_dir)
     done = progress.bar.n - start
     summary = {"iterations": progress.bar.n, "interrupted": interrupted,
                "env_steps_this_session": done * steps_per_it,
                "wall_clock_s_this_session": round(elapsed, 1), "checkpoint": final.name,
-               "started_at": started_at, "preset": preset, "code_commit": code_commit(),
-               "code_dirty": code_dirty()}
+               "started_at": started_at, "preset": preset, "code_commit": commit,
+               "code_dirty": dirty}
     with open(run_dir / "sessions.jsonl", "a") as f:
         f.write(json.dumps(summary) + "\n")
     env.close()

@@ -54,7 +54,7 @@ def test_sampler_traverses_every_category():
 
 def test_stop_command_holds_phases():
     env = SalamanderEnv(EnvConfig(num_envs=1, threads=1))
-    env.controller.command[:] = 0.0
+    env.controller.set_command(np.zeros(3))
     before = env.controller.phase.copy()
     env.step(torch.ones(1, 5))
     np.testing.assert_array_equal(env.controller.phase, before)

@@ -1,4 +1,4 @@
-"""Phases stay in [0, 2 pi) (shared/INTERFACES.md), also for a tiny negative increment."""
+"""Phases stay in [0, 2 pi) (docs/INTERFACES.md), also for a tiny negative increment."""
 
 import numpy as np
 

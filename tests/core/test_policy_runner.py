@@ -71,9 +71,9 @@ def test_stale_inputs_give_zeros_once_logged_then_resume_with_fresh_stacks():
     assert [t.status for t in stale[1:]] == ["stale", "stale"]
     assert "body_pose 0.60 s old" in stale[1].note and stale[2].note is None
     assert np.array_equal(stale[1].omega, np.zeros(5))
-    back = fed(r, 1.0, pose=(3.0, 0.0, 0.0))
+    back = fed(r, 1.0, pose=(1.0, 0.0, 0.0))
     assert back.status == "walk" and "resuming" in back.note
-    np.testing.assert_allclose(p.observations[-1][0][3:6], 0)  # no jump 0 -> 3 m in the stack
+    np.testing.assert_allclose(p.observations[-1][0][3:6], 0)  # no jump 0 -> 1 m in the stack
 
 
 def test_clock_jump_back_drops_the_inputs_and_resets():
@@ -100,3 +100,43 @@ def test_command_switch_resets_the_stacks_when_asked(reset, expected_dx):
     r.set_command(np.array([0.0, -1.0, 0.0]))
     fed(r, 0.4, pose=(0.2, 0.0, 0.0))
     assert p.observations[-1][0][3] == pytest.approx(expected_dx)
+
+
+@pytest.mark.parametrize("bad", [(np.nan, 0.0, 0.0), (0.0, 0.0, np.inf), (2.0, 0.0, 0.0)])
+def test_a_bad_pose_is_rejected_and_ages_into_stale_then_good_poses_resume(bad):
+    """NaN, inf or a 2 m jump in 0.1 s: the last good pose stays, goes stale, phases held."""
+    p = Recorder([1.0] * 5)
+    r = PolicyRunner(p, pose_timeout=0.5)
+    r.set_command(np.array([1.0, 0.0, 0.0]))
+    assert fed(r, 0.1).status == "walk"
+    ticks = []
+    for t in (0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8):
+        assert r.on_pose(np.array(bad), t) is not None
+        r.on_phase(np.zeros(5), t)
+        ticks.append(r.tick(t))
+    assert [t.status for t in ticks] == ["walk"] * 5 + ["stale"] * 2  # 0.7 - 0.1 > 0.5
+    assert np.array_equal(ticks[5].omega, np.zeros(5))
+    assert "6 rejected since, last: " in ticks[5].note and ticks[6].note is None
+    assert (r.pose_guard.rejected, len(p.observations)) == (7, 6)
+    back = fed(r, 0.9, pose=(0.05, 0.0, 0.0))
+    assert back.status == "walk" and "resuming" in back.note
+    assert r.pose_guard.streak == 0
+
+
+def test_a_rejected_pose_never_reaches_the_stacks():
+    p = Recorder([0.0] * 5)
+    r = PolicyRunner(p, pose_timeout=0.5)
+    r.set_command(np.array([1.0, 0.0, 0.0]))
+    fed(r, 0.1, pose=(1.0, 0.0, 0.0))
+    assert "jumped" in r.on_pose(np.array([5.0, 0.0, 0.0]), 0.15)
+    r.on_phase(np.zeros(5), 0.2)
+    r.tick(0.2)
+    np.testing.assert_allclose(p.observations[-1][0][3:6], 0)  # still the pose of t = 0.1
+
+
+def test_clock_jump_back_also_resets_the_pose_reference():
+    r = PolicyRunner(Recorder([0.0] * 5), pose_timeout=0.5)
+    r.set_command(np.array([1.0, 0.0, 0.0]))
+    fed(r, 10.0, pose=(5.0, 0.0, 0.0))
+    r.tick(0.1)  # the simulation restarted
+    assert r.on_pose(np.array([0.0, 0.0, 0.0]), 0.1) is None

@@ -1,4 +1,4 @@
-"""Unit and property tests of the TG's clamp / rate limit (issue item f)."""
+"""Unit and property tests of the TG's clamp / rate limit."""
 
 import numpy as np
 import pytest

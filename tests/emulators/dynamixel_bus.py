@@ -69,7 +69,9 @@ CONTROL_TABLE: dict[int, tuple[int, bool, int]] = {
 }
 TABLE_SIZE = 147
 EEPROM_END = 64
-TORQUE_ENABLE, HW_ERROR, BUS_WATCHDOG, GOAL_POSITION = 64, 70, 98, 116
+SHUTDOWN, TORQUE_ENABLE, HW_ERROR, BUS_WATCHDOG, GOAL_POSITION = 63, 64, 70, 98, 116
+ALERT_BITS = {0: "input voltage", 2: "overheating", 3: "motor encoder", 4: "electrical shock", 5: "overload"}
+"""Hardware Error Status bits of the X series (e-Manual, address 70)."""
 WATCHDOG_EXPIRED = 0xFF
 MAX_SPEED_TICKS_S = 40.0 / 60.0 * 4096  # no-load 40 rpm at 12 V
 
@@ -187,6 +189,20 @@ class EmulatedServo:
     @hardware_error.setter
     def hardware_error(self, bits: int) -> None:
         self.table[HW_ERROR] = bits
+
+    def raise_alert(self, bit: int) -> None:
+        """A hardware fault as the servo reports it: the Hardware Error Status bit is set, and
+        every status packet carries the alert bit from now on. A bit that Shutdown (63) selects
+        (default: overheating, electrical shock, overload) also turns the servo's torque off."""
+        if bit not in ALERT_BITS:
+            raise ValueError(f"bit {bit} is no Hardware Error Status bit; those are {sorted(ALERT_BITS)}")
+        self.hardware_error |= 1 << bit
+        if self.table[SHUTDOWN] & (1 << bit):
+            self.table[TORQUE_ENABLE] = 0
+
+    def clear_alert(self) -> None:
+        """The cause removed and the servo rebooted: Hardware Error Status reads 0 again."""
+        self.hardware_error = 0
 
     @property
     def watchdog_expired(self) -> bool:

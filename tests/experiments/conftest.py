@@ -6,9 +6,9 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "train"))
-from train_cli import cli  # noqa: E402  - the train/ tests' subprocess helper, reused
+from train_cli import cli
 
-from salamander_train.__main__ import main  # noqa: E402
+from salamander_train.__main__ import main
 
 TINY_TRAIN = ("--preset", "cpu", "--iterations", "2", "--num-envs", "4", "--steps-per-env", "8")
 TINY_RECORD = ("--episodes-reward", "1", "--duration-reward", "3", "--episodes-dev", "2",

@@ -4,10 +4,10 @@ phase range on a circle, curve smoothing on an x window, resumed TensorBoard log
 import numpy as np
 import pytest
 
-from salamander_train.experiment_analysis import category_stats, pooled
-from salamander_train.experiment_record import curve_columns
+from salamander_train.experiments.analysis import category_stats, pooled
+from salamander_train.experiments.paper_values import PAPER_REWARD, PAPER_REWARD_CATEGORY
+from salamander_train.experiments.record import curve_columns
 from salamander_train.metrics import circular_span
-from salamander_train.paper_values import PAPER_REWARD, PAPER_REWARD_CATEGORY
 from salamander_train.tb_scalars import Series, read_all_scalars, smooth_over
 
 
@@ -72,7 +72,7 @@ def test_curve_columns_stop_at_the_recorded_checkpoint():
 
 
 def test_wins_and_compare():
-    from salamander_train.experiment_text import compare, wins
+    from salamander_train.experiments.text import compare, wins
 
     values = {"ours": {1: 3.0, 2: 1.0, 3: 5.0}, "a": {1: 2.0, 2: 2.0, 3: 5.0}, "b": {1: 0.0, 2: 0.0, 3: 1.0}}
     assert wins(values, "ours") == (1, 3)  # gait 3 ties with a: not a win

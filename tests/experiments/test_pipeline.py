@@ -10,9 +10,9 @@ from train_cli import cli
 
 from salamander.gaits import CATEGORIES, GAITS, gaits_in
 from salamander_train.__main__ import main
-from salamander_train.experiment_data import load_records, read_curves
-from salamander_train.experiment_record import Protocol, _manifest
-from salamander_train.paper_values import PAPER_DEVIATION, PAPER_REWARD, PAPER_REWARD_CATEGORY
+from salamander_train.experiments.data import load_records, read_curves
+from salamander_train.experiments.paper_values import PAPER_DEVIATION, PAPER_REWARD, PAPER_REWARD_CATEGORY
+from salamander_train.experiments.record import Protocol, _manifest
 
 PNG = b"\x89PNG\r\n\x1a\n"
 FIGURES = ("curves.png", "coverage_backward.png", "symmetry_diagonal.png", "trajectories.png",
@@ -150,7 +150,7 @@ def test_diagonal_section_relates_heading_drift_to_the_deviation(records, report
 
 
 def test_provenance_names_the_records_whose_preset_notes_differ(records):
-    from salamander_train.experiment_report import _provenance_section
+    from salamander_train.experiments.report import _provenance_section
 
     rs = load_records(records)  # a fresh copy: the session's records stay as written
     notes = rs[0].manifest["training"]["notes"]

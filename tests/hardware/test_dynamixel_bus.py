@@ -6,15 +6,17 @@ from collections.abc import Iterator
 
 import numpy as np
 import pytest
-from emulators.dynamixel_bus import EmulatedBus
+from emulators.dynamixel_bus import ALERT_BITS, EmulatedBus
 
 from salamander.constants import JOINT_NAMES
 from salamander_hw.dynamixel_bus import (
     BusConfig,
     DynamixelBus,
     DynamixelCommError,
+    DynamixelPortError,
     DynamixelStatusError,
     JointServo,
+    ServoFaultError,
     ServoMismatchError,
 )
 from salamander_hw.safety import Mode, SafetyConfig, SafetyMonitor
@@ -171,7 +173,7 @@ def test_silent_servo_mid_run_goes_safe(emu: EmulatedBus, bus: DynamixelBus) -> 
     monitor.activate(present, 0.0)
     emu.servos[9].silent = True
     for cycle in range(2):
-        with pytest.raises(DynamixelCommError, match="sync read"):
+        with pytest.raises(DynamixelCommError, match=r"sync read .*; no answer from ID 9 \(the servos after"):
             bus.read_state()
         monitor.on_comm(False)
         assert monitor.step(present, 0.01 * cycle).torque is (cycle == 0)
@@ -211,3 +213,106 @@ def test_torque_off_on_shutdown(emu: EmulatedBus, bus: DynamixelBus) -> None:
 def test_failsafe_never_raises_on_closed_port(emu: EmulatedBus) -> None:
     bus = DynamixelBus(config(emu.port))
     assert bus.torque_off_failsafe() == list(range(1, 16))
+
+
+# --- the port and the servos' own alerts ------------------------------------------------------
+
+
+def test_missing_port_names_the_cause(tmp_path) -> None:
+    port = str(tmp_path / "ttyUSB9")
+    with pytest.raises(DynamixelPortError) as err:
+        DynamixelBus(config(port)).open()
+    assert f"serial port {port}: no such device" in str(err.value)
+    assert "No such file or directory" in str(err.value)  # pyserial's own words follow
+
+
+def test_permission_denied_names_the_cause(forbidden_port: str) -> None:
+    with pytest.raises(DynamixelPortError) as err:
+        DynamixelBus(config(forbidden_port)).open()
+    assert f"serial port {forbidden_port}: permission denied" in str(err.value)
+    assert "dialout" in str(err.value)
+
+
+def test_a_file_that_is_no_serial_device_names_the_cause(tmp_path) -> None:
+    path = tmp_path / "not_a_tty"
+    path.write_bytes(b"")
+    with pytest.raises(DynamixelPortError, match="not a serial device"):
+        DynamixelBus(config(str(path))).open()
+
+
+def test_a_port_that_dies_mid_run_is_a_port_error_every_time() -> None:
+    """The adapter unplugged: the cause each cycle, not "port is in use" after the first."""
+    emu = EmulatedBus().start()
+    bus = DynamixelBus(config(emu.port))
+    bus.open()
+    try:
+        bus.read_state()
+        emu.stop()  # the pty's other end closes: reads and writes fail with EIO
+        for _ in range(2):
+            with pytest.raises(DynamixelPortError, match="sync read present state on ID 254: serial port"):
+                bus.read_state()
+        assert bus.counters.failures == 2
+        assert bus.torque_off_failsafe() == list(range(1, 16))  # nothing confirmed, nothing raised
+    finally:
+        bus.close()
+
+
+def test_a_port_error_is_no_missing_servo() -> None:
+    """ping_all must not blame 15 servos for a dead port."""
+    emu = EmulatedBus().start()
+    bus = DynamixelBus(config(emu.port))
+    bus.open()
+    emu.stop()
+    try:
+        with pytest.raises(DynamixelPortError):
+            bus.ping_all()
+    finally:
+        bus.close()
+
+
+@pytest.mark.parametrize(("bit", "name"), sorted(ALERT_BITS.items()))
+@pytest.mark.parametrize("fast", [False, True])
+def test_each_alert_bit_is_seen_in_the_cyclic_read_and_named(emu: EmulatedBus, bit, name, fast) -> None:
+    with DynamixelBus(config(emu.port, fast_sync_read=fast)) as bus:
+        assert bus.read_state().alerted == ()
+        assert bus.hardware_errors() == {}
+        bus.require_no_hardware_error()
+        with emu.lock:
+            emu.servos[7].raise_alert(bit)
+        assert bus.read_state().alerted == (7,)
+        assert bus.hardware_errors([7]) == {7: 1 << bit}
+        assert bus.hardware_errors() == {7: 1 << bit}
+        with pytest.raises(ServoFaultError) as err:
+            bus.require_no_hardware_error()
+        assert f"ID 7: {name} (bit {bit})" in str(err.value)
+        assert err.value.faults == {7: 1 << bit}
+        with emu.lock:
+            emu.servos[7].clear_alert()
+        assert bus.read_state().alerted == ()
+        bus.require_no_hardware_error()
+
+
+def test_two_servos_and_two_bits_all_named(emu: EmulatedBus, bus: DynamixelBus) -> None:
+    with emu.lock:
+        emu.servos[3].raise_alert(2)
+        emu.servos[3].raise_alert(5)
+        emu.servos[12].raise_alert(0)
+    with pytest.raises(ServoFaultError) as err:
+        bus.require_no_hardware_error()
+    assert "ID 3: overheating (bit 2), overload (bit 5); ID 12: input voltage (bit 0)" in str(err.value)
+
+
+def test_the_emulated_servo_shuts_down_on_the_bits_its_shutdown_register_selects(emu: EmulatedBus) -> None:
+    """Shutdown (63) defaults to 52 = bits 2, 4, 5: those alerts turn the servo's own torque off."""
+    for servo in emu.servos.values():
+        servo.set(64, 1, 1)
+    for servo_id, bit in zip((1, 2, 3, 4, 5), sorted(ALERT_BITS), strict=True):
+        emu.servos[servo_id].raise_alert(bit)
+    assert [emu.servos[i].torque for i in (1, 2, 3, 4, 5)] == [True, False, True, False, False]
+
+
+def test_hardware_error_bits_names_every_set_bit() -> None:
+    from salamander_hw.control_table import hardware_error_bits
+
+    assert hardware_error_bits(0) == ""
+    assert hardware_error_bits(0b1010_0001) == "input voltage (bit 0), overload (bit 5), bit 7"

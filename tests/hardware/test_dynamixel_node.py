@@ -167,3 +167,73 @@ def test_expired_bus_watchdog_is_noticed_and_faults(graph) -> None:
             time.sleep(0.05)
         assert not any(s.torque for s in emu.servos.values()), graph.report()
         graph.stop()
+
+
+def test_a_missing_port_is_named_and_autostart_exits_1(graph, tmp_path) -> None:
+    port = str(tmp_path / "ttyUSB9")
+    proc = graph.start("salamander_hw", "dynamixel_node", namespace=NAMESPACE,
+                       params=dict(port=port, autostart=True))  # fmt: skip
+    assert proc.popen.wait(timeout=60) == 1, graph.report()
+    out = proc.output()
+    assert f"configure failed: serial port {port}: no such device" in out, out
+    assert "autostart failed" in out
+    assert "torque off not confirmed" not in out  # the old symptom that hid the cause
+
+
+def test_permission_denied_is_named_and_autostart_exits_1(graph, forbidden_port) -> None:
+    proc = graph.start("salamander_hw", "dynamixel_node", namespace=NAMESPACE,
+                       params=dict(port=forbidden_port, autostart=True))  # fmt: skip
+    assert proc.popen.wait(timeout=60) == 1, graph.report()
+    assert f"configure failed: serial port {forbidden_port}: permission denied" in proc.output()
+
+
+def test_overload_mid_walk_faults_and_the_reset_service_waits_for_the_servo(graph, ros_context) -> None:
+    """The services as a user calls them; every alert bit is covered in test_dynamixel_faults.py."""
+    import rclpy
+    from rclpy.qos import QoSProfile
+    from sensor_msgs.msg import JointState
+    from std_srvs.srv import Trigger
+
+    from salamander.tg import rest_posture
+
+    with EmulatedBus() as emu:
+        proc = graph.start(
+            "salamander_hw", "dynamixel_node", namespace=NAMESPACE,
+            params=dict(port=emu.port, baud_rate=1_000_000, autostart=True, control_rate_hz=50.0,
+                        watchdog_timeout_s=0.4, homing_speed=5.0, max_joint_speed=10.0),
+        )  # fmt: skip
+        assert proc.wait_for("at rest posture", 15.0), graph.report()
+        node = rclpy.create_node("fault_client", namespace=NAMESPACE, context=ros_context)
+        pub = node.create_publisher(JointState, "joint_targets", QoSProfile(depth=1))
+        reset = node.create_client(Trigger, "dynamixel_node/reset")
+        assert spin_until(node, reset.service_is_ready, 10.0)
+        target = JointState(name=list(JOINT_NAMES), position=list(rest_posture()))
+
+        def torque(on: bool) -> bool:
+            with emu.lock:
+                return all(s.torque is on for s in emu.servos.values())
+
+        def walking_until(predicate) -> bool:
+            """Targets that keep moving lf_1 while waiting for `predicate`."""
+            def step() -> bool:
+                target.position[0] = 0.1 if target.position[0] <= 0.0 else -0.1
+                pub.publish(target)
+                return predicate()
+            return spin_until(node, step, 10.0)
+
+        assert walking_until(lambda: "running: following joint_targets" in proc.output()), graph.report()
+        with emu.lock:
+            emu.servos[11].raise_alert(5)
+        assert walking_until(lambda: torque(False)), graph.report()
+        assert proc.wait_for("fault: hardware error on ID 11: overload (bit 5)", 2.0), graph.report()
+
+        refused = call_service(node, reset, Trigger.Request())
+        assert not refused.success and "ID 11: overload (bit 5)" in refused.message, refused.message
+        assert torque(False)
+        with emu.lock:
+            emu.servos[11].clear_alert()
+        accepted = call_service(node, reset, Trigger.Request())
+        assert accepted.success and "left fault" in accepted.message, accepted.message
+        assert torque(True)
+        node.destroy_node()
+        graph.stop()

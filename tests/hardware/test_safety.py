@@ -152,3 +152,46 @@ def test_config_validation() -> None:
         SafetyConfig(fault_behaviour="run")
     with pytest.raises(ValueError):
         SafetyConfig(target_timeout_s=0.0)
+
+
+@pytest.mark.parametrize(
+    ("bit", "words"),
+    [(0, "input voltage (bit 0)"), (2, "overheating (bit 2)"), (3, "motor encoder (bit 3)"),
+     (4, "electrical shock (bit 4)"), (5, "overload (bit 5)")],
+)
+def test_each_hardware_error_bit_faults_naming_servo_and_bit(bit, words) -> None:
+    m = running(monitor())
+    m.on_hardware_error(9, 0)
+    assert m.mode is Mode.RUNNING  # no bit set: nothing to report
+    m.on_hardware_error(9, 1 << bit)
+    assert m.mode is Mode.FAULT and m.step(REST, 2.3).torque is False
+    assert m.reason.startswith(f"hardware error on ID 9: {words} (Hardware Error Status {1 << bit:#04x})")
+    m.on_targets(np.array([1.0, 0.0]), 2.4)
+    assert m.step(REST, 2.4).torque is False  # latched: fresh targets do not resume
+    m.activate(REST, 3.0)  # the node activates only once the servos report no error
+    assert m.mode is Mode.HOMING
+
+
+def test_hardware_error_leaves_estop_and_passive_as_they_are() -> None:
+    m = running(monitor())
+    m.emergency_stop()
+    m.on_hardware_error(2, 0x20)
+    assert m.mode is Mode.ESTOP
+    passive = monitor()
+    passive.on_hardware_error(2, 0x20)
+    assert passive.mode is Mode.PASSIVE
+
+
+def test_hardware_error_replaces_a_stale_target_hold() -> None:
+    m = running(monitor())
+    m.step(np.array([1.12, 0.04]), 2.8)
+    assert m.mode is Mode.HOLD
+    m.on_hardware_error(4, 0x04)
+    assert m.mode is Mode.FAULT and m.step(REST, 2.9).torque is False
+
+
+def test_comm_fault_names_the_last_cause() -> None:
+    m = running(monitor())
+    for _ in range(3):
+        m.on_comm(False, "serial port /dev/ttyUSB0: input/output error")
+    assert m.reason == "3 consecutive bus failures, last: serial port /dev/ttyUSB0: input/output error"

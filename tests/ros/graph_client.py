@@ -104,7 +104,7 @@ class GraphClient:
     def _spin(self) -> None:
         try:
             self.executor.spin()
-        except Exception:  # noqa: BLE001 - context shut down under the spinning executor
+        except Exception:
             pass
 
     def _on_pose(self, m) -> None:

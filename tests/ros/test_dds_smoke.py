@@ -11,7 +11,7 @@ pytestmark = [pytest.mark.ros, requires_ros]
 
 NAMESPACE = "/salamander_test"
 
-# gait_command is RELIABLE / KEEP_LAST(10) on both ends (shared/notes/ros2-practice.md).
+# gait_command is RELIABLE / KEEP_LAST(10) on both ends (docs/ROS.md).
 LISTENER = """
 import sys
 

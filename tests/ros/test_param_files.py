@@ -7,6 +7,10 @@ the `/**/name` wildcards are exercised too) and asked over its parameter service
 exactly what the node declared, wherever and however it declared it (mocap_node declares the
 Qualisys parameters only when source is qualisys). A value of the wrong type already makes the
 node refuse to start, which fails here as well.
+
+The same services show that every parameter is read-only (the nodes read them once, so a live
+change would be ignored): described with a description and, for numbers, a range, and refused
+by SetParameters with the reason, as `ros2 param set` would be.
 """
 
 import importlib.util
@@ -54,6 +58,31 @@ def same(a: object, b: object) -> bool:
     return a == b
 
 
+BUILTIN = {"use_sim_time", "start_type_description_service"}  # rclpy's own, not the node's
+
+
+def check_read_only(node, name: str, declared: dict[str, object]) -> None:
+    """Every parameter `name` declared is read-only, described, ranged if numeric; set is refused."""
+    from rcl_interfaces.msg import ParameterType
+    from rcl_interfaces.srv import DescribeParameters, SetParameters
+    from rclpy.parameter import Parameter
+
+    own = sorted(set(declared) - BUILTIN)
+    describer = node.create_client(DescribeParameters, f"{name}/describe_parameters")
+    setter = node.create_client(SetParameters, f"{name}/set_parameters")
+    assert spin_until(node, lambda: describer.service_is_ready() and setter.service_is_ready(), 30.0)
+    descriptors = call_service(node, describer, DescribeParameters.Request(names=own)).descriptors
+    for d in descriptors:
+        assert d.read_only and d.description, f"{name}: {d.name} is not read-only with a description"
+        if d.type in (ParameterType.PARAMETER_INTEGER, ParameterType.PARAMETER_DOUBLE):
+            assert d.integer_range or d.floating_point_range, f"{name}: {d.name} has no range"
+    first = next(n for n in own if isinstance(declared[n], bool | int | float | str))
+    request = SetParameters.Request(parameters=[Parameter(first, value=declared[first]).to_parameter_msg()])
+    result = call_service(node, setter, request).results[0]
+    assert not result.successful, f"{name}: {first} was set live"
+    assert result.reason == f"Trying to set a read-only parameter: {first}.", result.reason
+
+
 def node_parameters(node, name: str, timeout: float) -> dict[str, object]:
     """All parameters `name` declared, with their values, over its parameter services."""
     from rcl_interfaces.srv import GetParameters, ListParameters
@@ -91,5 +120,6 @@ def test_every_key_is_a_declared_parameter_and_applied(setup, tmp_path, ros_cont
                 assert not unknown, f"{path.name}: {name} does not declare {unknown}"
                 wrong = {k: (v, declared[k]) for k, v in expected.items() if not same(v, declared[k])}
                 assert not wrong, f"{path.name}: {name} file value vs node value {wrong}"
+                check_read_only(node, name, declared)
         finally:
             node.destroy_node()

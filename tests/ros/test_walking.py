@@ -271,7 +271,7 @@ def test_stale_body_pose_gives_zero_velocities_then_resumes(walk):
     # is left out as for a restarted policy node (test_d): the mocap_node process is seconds
     # old, a new process's first messages can be late (lazy first-message work), and the 0.5 s
     # pose timeout is 0.17 s of wall time at RTF 3: a real stale episode, answered with a hold.
-    # (A hypothesis for the rare failure seen in session 8; the report below tells next time.)
+    # (A hypothesis for a rare failure; on failure the report below says what happened.)
     back = walk.states_in("pose back", skip=RESTART_SKIP)
     assert walking(back), walk.not_walking_report("pose back", skip=RESTART_SKIP)
 

@@ -1,6 +1,6 @@
 <!--
 Salamander-like robot: 3-joint spine bending in the horizontal plane, four 3-joint legs,
-fifteen Dynamixel XW540-T260 position servos (shared/notes/hardware.md: 185 g, 9.5 N m stall at 12 V).
+fifteen Dynamixel XW540-T260 position servos (185 g, 9.5 N m stall at 12 V, datasheet).
 
 Geometry (metres), exactly mirror symmetric front-back (x -> -x) and left-right (y -> -y):
   body origin      midway between the girdles, on joint s_2 (x = 0)

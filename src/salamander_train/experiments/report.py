@@ -11,14 +11,13 @@ from pathlib import Path
 
 import numpy as np
 
-from salamander_train import experiment_analysis as analysis
-from salamander_train import experiment_figures as draw
-from salamander_train import experiment_report_figs as figure_sections
-from salamander_train import experiment_tables as tables
-from salamander_train import paper_values as pv
 from salamander_train import success
-from salamander_train.experiment_data import Record, RecordError, load_records
-from salamander_train.experiment_text import (
+from salamander_train.experiments import analysis, tables
+from salamander_train.experiments import figures as draw
+from salamander_train.experiments import paper_values as pv
+from salamander_train.experiments import report_figs as figure_sections
+from salamander_train.experiments.data import Record, RecordError, load_records
+from salamander_train.experiments.text import (
     bullets,
     causes,
     compare,

@@ -9,22 +9,11 @@ scripts/run_experiments.sh runs the whole protocol.
 """
 
 import argparse
-import math
 import time
 
-from salamander_train.cli import fail
-from salamander_train.experiment_data import METHODS, RecordError
-from salamander_train.experiment_record import Protocol
-
-
-def _positive(kind):
-    def parse(text: str):
-        value = kind(text)
-        if not (math.isfinite(value) and value > 0):
-            raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
-        return value
-
-    return parse
+from salamander_train.cli import check_output_file, fail, positive, random_seed
+from salamander_train.experiments.data import METHODS, RecordError
+from salamander_train.experiments.record import Protocol
 
 
 def _record(args: argparse.Namespace) -> None:
@@ -32,7 +21,7 @@ def _record(args: argparse.Namespace) -> None:
 
     from salamander.config import ConfigError
     from salamander.policy_io import PolicyFileError
-    from salamander_train.experiment_record import record
+    from salamander_train.experiments.record import record
 
     # The policy's batches are small; MuJoCo's worker threads are where the time goes.
     torch.set_num_threads(1)
@@ -50,8 +39,9 @@ def _record(args: argparse.Namespace) -> None:
 
 
 def _report(args: argparse.Namespace) -> None:
-    from salamander_train.experiment_report import write_report
+    from salamander_train.experiments.report import write_report
 
+    check_output_file(args.out, "--out")
     try:
         out = write_report(args.experiments, args.out)
     except RecordError as err:
@@ -69,19 +59,20 @@ def add_parser(sub) -> None:
     r.add_argument("--out", required=True, help="record directory, e.g. experiments/ours_seed0")
     r.add_argument("--checkpoint", default=None, help="model_K.pt inside --run-dir (default: latest)")
     d = Protocol()
-    r.add_argument("--episodes-reward", type=_positive(int), default=d.episodes_reward,
+    r.add_argument("--episodes-reward", type=positive(int), default=d.episodes_reward,
                    help="cumulative-reward repetitions per gait (paper: %(default)s)")
-    r.add_argument("--duration-reward", type=_positive(float), default=d.duration_reward,
+    r.add_argument("--duration-reward", type=positive(float), default=d.duration_reward,
                    help="seconds per repetition (paper: %(default)s)")
-    r.add_argument("--episodes-dev", type=_positive(int), default=d.episodes_dev,
+    r.add_argument("--episodes-dev", type=positive(int), default=d.episodes_dev,
                    help="deviation rollouts per gait (paper: %(default)s)")
-    r.add_argument("--duration-dev", type=_positive(float), default=d.duration_dev,
+    r.add_argument("--duration-dev", type=positive(float), default=d.duration_dev,
                    help="seconds per deviation rollout (paper: %(default)s)")
-    r.add_argument("--duration-figures", type=_positive(float), default=d.duration_figures,
+    r.add_argument("--duration-figures", type=positive(float), default=d.duration_figures,
                    help="seconds of the one-per-gait rollout behind the figures (default %(default)s)")
-    r.add_argument("--segment", type=_positive(float), default=d.segment,
+    r.add_argument("--segment", type=positive(float), default=d.segment,
                    help="seconds per command of the 1,4,2,3,5,6 transition rollout (paper: %(default)s)")
-    r.add_argument("--seed", type=int, default=d.seed, help="seeds the initial phases of all rollouts")
+    r.add_argument("--seed", type=random_seed, default=d.seed,
+                   help="seeds the initial phases of all rollouts")
     r.add_argument("--stand-in", action="store_true",
                    help="record a run whose config contradicts --method (marked as a stand-in)")
     r.add_argument("--force", action="store_true", help="replace an existing record")

@@ -1,4 +1,5 @@
-"""THE PAPER'S NUMBERS, typed in from shared/paper/phase-based-multi-gait-salamander.tex.
+"""THE PAPER'S NUMBERS, typed in from "Phase-Based Multi-Gait Learning for a Salamander-Like
+Robot".
 
 Nothing here was measured by this project. The report prints these beside our measurements and
 labels them "paper"; every other number in the report comes from a record under experiments/.

@@ -7,11 +7,10 @@ figure come from experiment_analysis, the same functions that feed these plots.
 import os
 from pathlib import Path
 
-from salamander.constants import BODY_PARTS
 from salamander_train import plots
-from salamander_train.experiment_analysis import Curve, gait_phases
-from salamander_train.experiment_data import Record
-from salamander_train.paper_values import PAPER_CURVE_WINDOW_EPISODES
+from salamander_train.experiments.analysis import Curve, gait_phases
+from salamander_train.experiments.data import Record
+from salamander_train.experiments.paper_values import PAPER_CURVE_WINDOW_EPISODES
 
 DIAGONAL_GAITS: tuple[int, ...] = (11, 12, 13, 14)
 COV_GAIT = 2
@@ -51,21 +50,10 @@ def curves_figure(panels: list[tuple[str, list[Curve]]], out: Path) -> None:
 
 def coverage_figure(records: list[tuple[str, Record]], out: Path) -> None:
     """Fig. "cov": phases of the five body parts under the backward command, one column per method."""
-    plt = plots.pyplot()
-    fig, axes = plt.subplots(len(BODY_PARTS), len(records), figsize=(6 * len(records), 8), sharex=True,
-                             squeeze=False)
-    for col, (label, record) in enumerate(records):
-        t, phase = gait_phases(record, COV_GAIT, COV_SECONDS)
-        for i, part in enumerate(BODY_PARTS):
-            ax = axes[i, col]
-            ax.plot(*plots.wrap_breaks(t, phase[:, i]), color="k", lw=1.2)
-            plots.phase_axis(ax)
-            ax.set_ylabel(f"φ {part}")
-        axes[0, col].set_title(f"{label} (seed {record.seed})")
-        axes[-1, col].set_xlabel("time [s]")
-    fig.suptitle(f"Phases under the backward command (gait {COV_GAIT}), first {COV_SECONDS:g} s")
-    fig.tight_layout()
-    plots.save_figure(fig, out)
+    columns = [(f"{label} (seed {record.seed})", *gait_phases(record, COV_GAIT, COV_SECONDS))
+               for label, record in records]
+    title = f"Phases under the backward command (gait {COV_GAIT}), first {COV_SECONDS:g} s"
+    plots.save_figure(plots.phase_columns_figure(columns, title), out)
 
 
 def symmetry_figure(records: list[tuple[str, Record]], out: Path, arrow_every: float = 2.0) -> None:

@@ -8,8 +8,8 @@ never typed in. The likely causes of a difference are likewise listed from recor
 
 from collections.abc import Sequence
 
-from salamander_train.experiment_data import METHODS, Record
-from salamander_train.paper_values import PAPER_EPISODE_STEPS, PAPER_TRAINING_EPISODES
+from salamander_train.experiments.data import METHODS, Record
+from salamander_train.experiments.paper_values import PAPER_EPISODE_STEPS, PAPER_TRAINING_EPISODES
 
 PAPER_ENV_STEPS = PAPER_TRAINING_EPISODES * PAPER_EPISODE_STEPS
 """The paper's training budget in control steps (Table "para": 100,000 episodes of 300 steps)."""

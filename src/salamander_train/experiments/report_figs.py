@@ -8,12 +8,11 @@ experiment_analysis derives from the same arrays.
 
 import numpy as np
 
-from salamander_train import experiment_analysis as analysis
-from salamander_train import experiment_figures as draw
-from salamander_train import experiment_tables as tables
-from salamander_train import paper_values as pv
-from salamander_train.experiment_data import Record
-from salamander_train.experiment_text import causes, compare, missing_note, sentences
+from salamander_train.experiments import analysis, tables
+from salamander_train.experiments import figures as draw
+from salamander_train.experiments import paper_values as pv
+from salamander_train.experiments.data import Record
+from salamander_train.experiments.text import causes, compare, missing_note, sentences
 
 Groups = dict[str, list[Record]]
 

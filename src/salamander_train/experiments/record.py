@@ -21,11 +21,11 @@ import yaml
 from salamander.gaits import GAITS
 from salamander.policy_io import load_checkpoint
 from salamander.reward import TERMS
-from salamander_train import experiment_data as layout
-from salamander_train import paper_values as pv
 from salamander_train.checkpoint import export_checkpoint, load_any
 from salamander_train.equivariance import equivariance_error, representations
 from salamander_train.evaluate import evaluate, rounded
+from salamander_train.experiments import data as layout
+from salamander_train.experiments import paper_values as pv
 from salamander_train.presets import PRESET_DIR, load_preset
 from salamander_train.provenance import code_commit
 from salamander_train.rollout import Command, Rollouts, rollout, rollout_sequence

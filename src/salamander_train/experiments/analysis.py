@@ -12,9 +12,9 @@ import numpy as np
 
 from salamander.constants import NUM_LEGS
 from salamander.gaits import CATEGORIES, gaits_in
-from salamander_train.experiment_data import Record
+from salamander_train.experiments.data import Record
+from salamander_train.experiments.paper_values import PAPER_CURVE_WINDOW_EPISODES
 from salamander_train.metrics import circular_span
-from salamander_train.paper_values import PAPER_CURVE_WINDOW_EPISODES
 from salamander_train.tb_scalars import smooth_over
 
 

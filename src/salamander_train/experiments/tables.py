@@ -8,9 +8,9 @@ from collections.abc import Sequence
 
 from salamander.gaits import CATEGORIES, GAITS
 from salamander_train.equivariance import ELEMENTS
-from salamander_train.experiment_analysis import category_stats, metric, rewards
-from salamander_train.experiment_data import METHODS, Record
-from salamander_train.paper_values import (
+from salamander_train.experiments.analysis import category_stats, metric, rewards
+from salamander_train.experiments.data import METHODS, Record
+from salamander_train.experiments.paper_values import (
     DEVIATION_ANGLE_GAITS,
     DEVIATION_DISTANCE_GAITS,
     PAPER_DEVIATION,

@@ -1,0 +1,130 @@
+"""The ONNX form of an exported policy, and the one loader that picks a policy's backend.
+
+Deployment stacks run policies without torch through ONNX Runtime, so an exported policy
+directory also holds `policy.onnx`: the same deterministic network as `policy.pt` (for a Beta
+policy including the distribution's mean), one self-contained file (weights inside, no external
+data file), a dynamic batch axis, input `observation` [N, obs_dim] float32 and output `action`
+[N, action_dim]. policy.json names the file, the opset and the tensor names under `onnx`, and
+the ONNX loader checks the same metadata as the torch loader before it checks the graph.
+"""
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from salamander.policy_io import (
+    METADATA_FILE,
+    Policy,
+    PolicyFileError,
+    load_policy,
+    policy_directory,
+    read_metadata,
+)
+
+ONNX_FILE = "policy.onnx"
+OPSET = 18
+INPUT_NAME = "observation"
+OUTPUT_NAME = "action"
+BACKENDS: tuple[str, ...] = ("torch", "onnx")
+"""Inference backends a policy directory can be run with; torch needs only policy.pt."""
+
+
+def onnx_metadata() -> dict:
+    """The `onnx` block of policy.json that this build writes and reads."""
+    return {"file": ONNX_FILE, "opset": OPSET, "input": INPUT_NAME, "output": OUTPUT_NAME,
+            "batch_axis": 0}
+
+
+def _write_atomic(path: Path, data: bytes) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_bytes(data)
+    tmp.replace(path)
+
+
+def export_onnx(policy: Policy, directory: str | Path) -> Path:
+    """Write `policy.onnx` for a loaded policy into its directory and record it in policy.json.
+
+    The TorchScript-based exporter (dynamo=False) keeps the weights inside the one file: the
+    dynamo exporter of torch >= 2.9 moves them into a separate .onnx.data file.
+    """
+    import io
+
+    directory = Path(directory)
+    meta_path = directory / METADATA_FILE
+    meta = read_metadata(directory)
+    net = policy.net.eval()
+    buffer = io.BytesIO()
+    with torch.no_grad():
+        torch.onnx.export(
+            net, (torch.zeros(1, meta["network"]["obs_dim"]),), buffer, dynamo=False,
+            opset_version=OPSET, input_names=[INPUT_NAME], output_names=[OUTPUT_NAME],
+            dynamic_axes={INPUT_NAME: {0: "batch"}, OUTPUT_NAME: {0: "batch"}},
+        )
+    _write_atomic(directory / ONNX_FILE, buffer.getvalue())
+    meta["onnx"] = onnx_metadata()
+    _write_atomic(meta_path, (json.dumps(meta, indent=2) + "\n").encode())
+    return directory / ONNX_FILE
+
+
+@dataclass
+class OnnxPolicy:
+    """A policy run by ONNX Runtime: the same call and metadata as the torch `Policy`."""
+
+    session: object  # onnxruntime.InferenceSession
+    metadata: dict
+
+    @property
+    def action_space(self) -> str:
+        return self.metadata["action_space"]
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        x = np.asarray(obs, dtype=np.float32)
+        (action,) = self.session.run([OUTPUT_NAME], {INPUT_NAME: x})
+        return action.astype(float)
+
+
+def load_onnx_policy(path: str | Path, threads: int = 1) -> OnnxPolicy:
+    """Load policy.onnx of a policy directory; refuse it unless metadata and graph agree.
+
+    One intra-op thread by default, as the torch backend in the node: steady latency beside the
+    simulator or the servo loop.
+    """
+    import onnxruntime as ort
+
+    directory = policy_directory(path)
+    meta = read_metadata(directory)
+    meta_path, model_path = directory / METADATA_FILE, directory / ONNX_FILE
+    if meta.get("onnx") != onnx_metadata():
+        raise PolicyFileError(f"{meta_path}: metadata 'onnx' is {meta.get('onnx')!r}, this build "
+                              f"reads {onnx_metadata()!r} (re-export the policy)")
+    if not model_path.is_file():
+        raise PolicyFileError(f"{model_path}: policy file not found")
+    options = ort.SessionOptions()
+    options.intra_op_num_threads = threads
+    options.inter_op_num_threads = 1
+    try:
+        session = ort.InferenceSession(os.fspath(model_path), options,
+                                       providers=["CPUExecutionProvider"])
+    except Exception as err:  # onnxruntime raises its own types for corrupt or foreign files
+        raise PolicyFileError(f"{model_path}: not a loadable ONNX model ({err.__class__.__name__}: "
+                              f"{str(err).splitlines()[0][:200]})") from None
+    net = meta["network"]
+    inputs, outputs = session.get_inputs(), session.get_outputs()
+    shapes = ([(i.name, i.shape[1:]) for i in inputs], [(o.name, o.shape[1:]) for o in outputs])
+    want = ([(INPUT_NAME, [net["obs_dim"]])], [(OUTPUT_NAME, [net["action_dim"]])])
+    if shapes != want:
+        raise PolicyFileError(f"{model_path}: graph inputs/outputs {shapes}, policy.json says {want}")
+    return OnnxPolicy(session, meta)
+
+
+def load_policy_backend(path: str | Path, backend: str = "torch") -> Policy | OnnxPolicy:
+    """The policy of a directory run with `backend` ('torch': policy.pt, 'onnx': policy.onnx)."""
+    if backend == "torch":
+        return load_policy(path)
+    if backend == "onnx":
+        return load_onnx_policy(path)
+    raise PolicyFileError(f"unknown policy backend {backend!r}: one of {', '.join(BACKENDS)}")

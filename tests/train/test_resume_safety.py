@@ -1,0 +1,143 @@
+"""Checkpoints are never unpickled, and `train --resume` keeps a run's record: a checkpoint that
+needs pickle is refused by train --resume, eval and export; a resume with other settings is
+refused naming the keys, with config.yaml byte-identical.
+"""
+
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+import torch
+import yaml
+from train_cli import cli
+
+from salamander.policy_io import load_checkpoint
+from salamander_train.__main__ import main
+from salamander_train.presets import PRESET_DIR
+from salamander_train.train import latest_checkpoint
+
+TINY = ["--num-envs", "4", "--steps-per-env", "8"]
+"""The smoke run's overrides (conftest.py): a resume with them has the run's own settings."""
+
+
+class MakesDirWhenUnpickled:
+    """Unpickling this object calls os.mkdir: the marker directory appears iff a loader ran
+    code from the file.
+    """
+
+    def __init__(self, marker: Path):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return os.mkdir, (self.marker,)
+
+
+def _files(root: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def _run_main(argv: list[str], capsys) -> str:
+    """stderr of a command that must fail with exit code 2 and one `error:` line."""
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    err = capsys.readouterr().err
+    assert exc.value.code == 2, err
+    assert len(err.strip().splitlines()) == 1 and err.startswith("error: "), err
+    return err
+
+
+@pytest.fixture
+def run_copy(smoke_run, tmp_path) -> Path:
+    run = tmp_path / "run"
+    shutil.copytree(smoke_run, run)
+    return run
+
+
+@pytest.fixture
+def pickled_run(run_copy, tmp_path) -> tuple[Path, Path, Path]:
+    """(run dir whose latest checkpoint holds a pickled object, that checkpoint, marker path)."""
+    ckpt_path = latest_checkpoint(run_copy)
+    marker = tmp_path / "unpickled"
+    ckpt = load_checkpoint(ckpt_path)
+    ckpt["infos"] = MakesDirWhenUnpickled(marker)
+    torch.save(ckpt, ckpt_path)
+    return run_copy, ckpt_path, marker
+
+
+def _assert_pickle_refused(err: str, ckpt_path: Path, marker: Path) -> None:
+    assert str(ckpt_path) in err and "pickled Python object (posix.mkdir)" in err
+    assert "weights_only" not in err
+    assert not marker.exists()
+
+
+def test_resume_refuses_a_pickled_checkpoint(pickled_run, capsys):
+    run, ckpt_path, marker = pickled_run
+    before = _files(run)
+    err = _run_main(["train", "--preset", "cpu", *TINY, "--iterations", "3", "--run-dir", str(run),
+                     "--resume"], capsys)
+    _assert_pickle_refused(err, ckpt_path, marker)
+    assert _files(run) == before
+
+
+def test_eval_refuses_a_pickled_checkpoint(pickled_run, tmp_path, capsys):
+    _, ckpt_path, marker = pickled_run
+    out = tmp_path / "eval.json"
+    err = _run_main(["eval", "--checkpoint", str(ckpt_path), "--gaits", "1", "--episodes", "1",
+                     "--duration", "1", "--json", str(out)], capsys)
+    _assert_pickle_refused(err, ckpt_path, marker)
+    assert not out.exists()
+
+
+def test_export_refuses_a_pickled_checkpoint(pickled_run, tmp_path, capsys):
+    _, ckpt_path, marker = pickled_run
+    out = tmp_path / "exported"
+    err = _run_main(["export", "--checkpoint", str(ckpt_path), "--out", str(out)], capsys)
+    _assert_pickle_refused(err, ckpt_path, marker)
+    assert not out.exists()
+
+
+def _changed_preset(tmp_path: Path, section: str, key: str, value) -> Path:
+    data = yaml.safe_load((PRESET_DIR / "cpu.yaml").read_text())
+    data[section][key] = value
+    path = tmp_path / "changed.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.mark.parametrize(("extra", "changed", "key"), [
+    ([], ("ppo", "learning_rate", 2.0e-3), "train.ppo.learning_rate"),
+    ([], ("network", "hidden_dims", [128, 64]), "train.network.hidden_dims"),
+    (["--num-envs", "8"], None, "train.env.num_envs"),
+    (["--no-coverage"], None, "train.env.coverage_reward"),
+    (["--seed", "3"], None, "seed"),
+])
+def test_resume_with_other_settings_is_refused(extra, changed, key, run_copy, tmp_path, capsys):
+    preset = str(_changed_preset(tmp_path, *changed)) if changed else "cpu"
+    argv = ["train", "--preset", preset, *TINY, *extra, "--iterations", "3", "--run-dir", str(run_copy),
+            "--resume"]
+    before = _files(run_copy)
+    err = _run_main(argv, capsys)
+    assert f"{key}:" in err and "config.yaml" in err
+    assert _files(run_copy) == before  # config.yaml byte-identical, no checkpoint, no log
+
+
+def test_resume_under_a_renamed_preset_with_the_same_settings_continues(run_copy, tmp_path):
+    renamed = tmp_path / "my_copy_of_cpu.yaml"
+    data = yaml.safe_load((PRESET_DIR / "cpu.yaml").read_text())
+    data["notes"] = {"why": "the same settings under another name"}
+    renamed.write_text(yaml.safe_dump(data))
+    config_before = (run_copy / "config.yaml").read_bytes()
+    r = cli("train", "--preset", str(renamed), *TINY, "--iterations", "3", "--run-dir", str(run_copy),
+            "--resume")
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert load_checkpoint(latest_checkpoint(run_copy))["iter"] == 2
+    assert (run_copy / "config.yaml").read_bytes() == config_before  # still names the first preset
+
+
+def test_train_errors_through_python_m_have_no_traceback(tmp_path):
+    r = cli("train", "--preset", "banana", "--run-dir", str(tmp_path / "run"))
+    assert r.returncode == 2 and r.stdout == ""
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: unknown preset 'banana' (shipped: cpu, ")
+    assert not (tmp_path / "run").exists()
