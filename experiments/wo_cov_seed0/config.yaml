@@ -87,7 +87,7 @@ train:
       42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn
       faster per wall-clock second'
     network: '[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update
-      cost (shared/notes/rsl-rl.md)'
+      cost'
     epochs: 5 epochs instead of 20, matching the smaller batch (rsl-rl's default)
     learning_rate: 'adaptive (KL-targeted, desired_kl 0.01) from 1e-3 instead of fixed
       1e-3: a fixed 1e-3 on 16x smaller batches is unstable'
