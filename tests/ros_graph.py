@@ -7,6 +7,7 @@ and discovers on localhost only, so parallel CI jobs and a lab graph cannot inte
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import importlib.util
 import json
@@ -14,6 +15,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -175,6 +177,31 @@ class Process:
             except (ProcessLookupError, subprocess.TimeoutExpired):
                 pass
         return self.popen.wait()
+
+
+class BackgroundNode:
+    """Base of the test process's own nodes: `self.node`, spun by its own executor in a daemon
+    thread from `_spin_in_background` until `close`.
+    """
+
+    node: object
+
+    def _spin_in_background(self, context) -> None:
+        from rclpy.executors import SingleThreadedExecutor
+
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        with contextlib.suppress(Exception):  # the context shuts down under the spinning executor
+            self.executor.spin()
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=1.0)
+        self.thread.join(timeout=2.0)
+        self.node.destroy_node()
 
 
 class RosGraph:

@@ -32,7 +32,7 @@ import yaml
 from emulators.dynamixel_bus import EmulatedBus
 from emulators.qtm_server import QtmServer
 from emulators.sim_world import Mount, Sample, SimWorld
-from ros_graph import WORKSPACE, requires_ros
+from ros_graph import WORKSPACE, BackgroundNode, requires_ros
 
 from salamander.constants import JOINT_NAMES, OMEGA_MAX, TG_AMPLITUDE
 from salamander.tg import rest_posture
@@ -94,13 +94,12 @@ def qtm_server(names: list[str], world: SimWorld) -> Iterator[QtmServer]:
         thread.join(timeout=2.0)
 
 
-class Recorder:
+class Recorder(BackgroundNode):
     """An rclpy node of the test process, spun in a thread: what the graph publishes, timed."""
 
     def __init__(self, context) -> None:
         import rclpy
         from geometry_msgs.msg import PoseStamped
-        from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import QoSProfile
         from sensor_msgs.msg import JointState
 
@@ -118,22 +117,10 @@ class Recorder:
                 kind, topic, lambda m, t=topic: self.got[t].append((time.monotonic(), m)), deep
             )
         self.pub = self.node.create_publisher(GaitCommand, "gait_command", QoSProfile(depth=10))
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        with contextlib.suppress(Exception):  # the context shuts down under the executor
-            self.executor.spin()
+        self._spin_in_background(context)
 
     def since(self, topic: str, t0: float) -> list:
         return [m for t, m in list(self.got[topic]) if t >= t0]
-
-    def close(self) -> None:
-        self.executor.shutdown(timeout_sec=1.0)
-        self.thread.join(timeout=2.0)
-        self.node.destroy_node()
 
 
 def wait(predicate, timeout: float, what: str, report) -> None:

@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import math
 import os
-import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pytest
-from ros_graph import WORKSPACE, RosGraph
+from ros_graph import WORKSPACE, BackgroundNode, RosGraph
 
 NAMESPACE = "/salamander_test"
 SIM_PARAMS = WORKSPACE / "config" / "sim.yaml"
@@ -73,13 +72,12 @@ class Recording:
         return np.array(list(getattr(self, name)), dtype=float)
 
 
-class GraphClient:
+class GraphClient(BackgroundNode):
     """A node in the test process, spinning in its own thread, for one rclpy context."""
 
     def __init__(self, context, namespace: str = NAMESPACE) -> None:
         import rclpy
         from geometry_msgs.msg import PoseStamped
-        from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
         from salamander_msgs.msg import GaitCommand, PhaseState, PhaseVelocity
@@ -96,16 +94,7 @@ class GraphClient:
         self.node.create_subscription(PhaseState, "phase_state", self._on_state, record)
         self.node.create_subscription(PhaseVelocity, "phase_velocity", self._on_velocity, record)
         self.pub = self.node.create_publisher(GaitCommand, "gait_command", command)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        try:
-            self.executor.spin()
-        except Exception:
-            pass
+        self._spin_in_background(context)
 
     def _on_pose(self, m) -> None:
         q = m.pose.orientation
@@ -153,11 +142,6 @@ class GraphClient:
     def states_between(self, t0: float, t1: float) -> np.ndarray:
         s = self.rec.array("states")
         return s[(s[:, 0] >= t0) & (s[:, 0] <= t1)]
-
-    def close(self) -> None:
-        self.executor.shutdown(timeout_sec=1.0)
-        self.thread.join(timeout=2.0)
-        self.node.destroy_node()
 
 
 def displacement_in_start_frame(poses: np.ndarray) -> tuple[float, float, float]:

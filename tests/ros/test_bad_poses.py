@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 import re
-import threading
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -21,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 from graph_client import NAMESPACE, NODES, SIM_PARAMS, GraphClient, require_policy, start_node
-from ros_graph import RosGraph, requires_ros
+from ros_graph import BackgroundNode, RosGraph, requires_ros
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, requires_ros]
 
@@ -34,13 +33,12 @@ RESUME_SKIP = 1.0  # [s] fresh stacks, one policy period, the TG ramp
 STAND, WALK, HOLD = 0, 1, 2  # PhaseState.MODE_*
 
 
-class Relay:
+class Relay(BackgroundNode):
     """mocap/body_pose -> body_pose, replacing the poses while `mode` is 'nan' or 'jump'."""
 
     def __init__(self, context) -> None:
         import rclpy
         from geometry_msgs.msg import PoseStamped
-        from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import QoSProfile
 
         self.mode = "good"
@@ -48,16 +46,7 @@ class Relay:
         self.node = rclpy.create_node("pose_relay", namespace=NAMESPACE, context=context)
         self.pub = self.node.create_publisher(PoseStamped, "body_pose", QoSProfile(depth=1))
         self.node.create_subscription(PoseStamped, "mocap/body_pose", self.on_pose, QoSProfile(depth=1))
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        try:
-            self.executor.spin()
-        except Exception:
-            pass
+        self._spin_in_background(context)
 
     def on_pose(self, msg) -> None:
         mode = self.mode
@@ -67,11 +56,6 @@ class Relay:
             msg.pose.position.x += JUMP
         self.pub.publish(msg)
         self.sent[mode] += 1
-
-    def close(self) -> None:
-        self.executor.shutdown(timeout_sec=1.0)
-        self.thread.join(timeout=2.0)
-        self.node.destroy_node()
 
 
 @dataclass
