@@ -337,15 +337,33 @@ class DynamixelBus:
     def read_register(self, servo_id: int, register: tuple[int, int], signed: bool = False) -> int:
         """Read one register (1, 2 or 4 bytes)."""
         address, size = register
-        reader = {
-            1: self._ph.read1ByteTxRx,
-            2: self._ph.read2ByteTxRx,
-            4: self._ph.read4ByteTxRx,
-        }[size]
         value = self._transact(
-            f"read address {address}", servo_id, lambda: reader(self._port, servo_id, address)
+            f"read address {address}",
+            servo_id,
+            lambda: self._read_reply(servo_id, address, size, as_int=True),
         )
         return to_signed(value, size) if signed else value
+
+    def _read_reply(self, servo_id: int, address: int, length: int, as_int: bool = False) -> tuple:
+        """One Read instruction and the status packet that answers it: (data, result, error).
+
+        The SDK takes the first status packet from the right ID as the answer. A reply that came
+        after an earlier request had timed out would then be read as this register (a present
+        current of -8 as five Hardware Error bits), so packets whose length does not fit a read
+        of `length` bytes are discarded; an error status without data is still the answer.
+        """
+        result = self._ph.readTx(self._port, servo_id, address, length)
+        while result == sdk.COMM_SUCCESS:
+            rx, result = self._ph.rxPacket(self._port, False)
+            if result != sdk.COMM_SUCCESS or rx[sdk.PKT_ID] != servo_id:
+                continue
+            params = sdk.DXL_MAKEWORD(rx[sdk.PKT_LENGTH_L], rx[sdk.PKT_LENGTH_H]) - 4
+            error = rx[sdk.PKT_ERROR]
+            if params == length or (params == 0 and error & ~_ALERT_BIT):
+                data = rx[sdk.PKT_PARAMETER0 + 1 : sdk.PKT_PARAMETER0 + 1 + params]
+                return (int.from_bytes(bytes(data), "little") if as_int else data), result, error
+        self._port.is_using = False
+        return (0 if as_int else []), result, 0
 
     # start-up ----------------------------------------------------------------------------------
 
@@ -398,8 +416,27 @@ class DynamixelBus:
     def hardware_errors(self, servo_ids: Iterable[int] | None = None) -> dict[int, int]:
         """Hardware Error Status of `servo_ids` (default: every servo), only those with bits set."""
         ids = self._ids if servo_ids is None else servo_ids
-        statuses = {i: self.read_register(i, ct.HARDWARE_ERROR_STATUS) for i in ids}
+        statuses = {i: self.hardware_error(i) for i in ids}
         return {i: s for i, s in statuses.items() if s}
+
+    def hardware_error(self, servo_id: int) -> int:
+        """Hardware Error Status of one servo; a non-zero value only if a second read agrees.
+
+        A fault stops the robot, so it must not rest on one status packet that may answer
+        another request of the same length (a late Bus Watchdog reply, say); a real alert
+        persists until reboot, so the second read costs nothing when it is real.
+        """
+        status = self.read_register(servo_id, ct.HARDWARE_ERROR_STATUS)
+        if not status:
+            return 0
+        again = self.read_register(servo_id, ct.HARDWARE_ERROR_STATUS)
+        if again != status:
+            self.counters.failures += 1
+            raise DynamixelCommError(
+                f"read address {ct.HARDWARE_ERROR_STATUS[0]} on ID {servo_id}: two reads disagree "
+                f"(0x{status:02x}, then 0x{again:02x}); a reply may have come late"
+            )
+        return status
 
     def require_no_hardware_error(self) -> None:
         """Raise ServoFaultError naming every servo that reports a hardware error."""
@@ -439,9 +476,11 @@ class DynamixelBus:
 
     def _sync_read(self) -> tuple[int, int]:
         self._read_errors.errors.clear()  # per attempt: who answered this time
-        if self.config.fast_sync_read:
-            return self._read.fastSyncRead(), 0
-        return self._read.txRxPacket(), 0
+        result = self._read.fastSyncRead() if self.config.fast_sync_read else self._read.txRxPacket()
+        lengths = {len(self._read.data_dict[i]) for i in self._ids}
+        if result == sdk.COMM_SUCCESS and lengths != {self._read.data_length}:
+            result = sdk.COMM_RX_CORRUPT  # a late reply to another request was taken for a servo's
+        return result, 0
 
     def _silent_servo(self) -> str:
         """Who broke the last failed plain sync read, as text to append to the error.
@@ -487,14 +526,14 @@ class DynamixelBus:
         register tells the node that the servo no longer follows it.
         """
         joint = self.config.joints[index]
-        error = self.read_register(joint.servo_id, ct.HARDWARE_ERROR_STATUS)
+        error = self.hardware_error(joint.servo_id)
         expired = self.read_register(joint.servo_id, ct.BUS_WATCHDOG) == ct.WATCHDOG_EXPIRED
         address, length = ct.HEALTH_BLOCK
         data: list[int] = []
 
         def read_block() -> tuple:
             nonlocal data
-            data, result, err = self._ph.readTxRx(self._port, joint.servo_id, address, length)
+            data, result, err = self._read_reply(joint.servo_id, address, length)
             return 0, result, err
 
         self._transact(f"read address {address}", joint.servo_id, read_block)

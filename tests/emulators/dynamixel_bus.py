@@ -149,6 +149,7 @@ class EmulatedServo:
     time_constant_s: float = 0.03
     silent: bool = False  # injected: never answers
     corrupt_replies: int = 0  # injected: the next N status packets carry a wrong CRC
+    late_replies: list[bytes] = field(default_factory=list)  # injected: see `late_reply`
     frozen: bool = False  # test-controlled: present registers keep whatever the test set
     table: bytearray = field(default_factory=lambda: bytearray(TABLE_SIZE))
     writes: list[tuple[int, int]] = field(default_factory=list)  # (address, value) log
@@ -282,7 +283,16 @@ class EmulatedServo:
         corrupt = self.corrupt_replies > 0
         if corrupt:
             self.corrupt_replies -= 1
-        return packet(self.servo_id, bytes([INST_STATUS, self.status_error(error)]) + params, corrupt)
+        late = self.late_replies.pop(0) if self.late_replies else b""
+        return late + packet(self.servo_id, bytes([INST_STATUS, self.status_error(error)]) + params, corrupt)
+
+    def late_reply(self, params: bytes) -> None:
+        """Inject the reply to an earlier request that came after the host had stopped waiting.
+
+        It reaches the host just before this servo's next answer, as when a busy bus or a slow
+        emulator delays a status packet past the SDK's packet timeout.
+        """
+        self.late_replies.append(packet(self.servo_id, bytes([INST_STATUS, 0]) + params))
 
 
 class EmulatedBus:

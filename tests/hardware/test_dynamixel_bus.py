@@ -9,6 +9,7 @@ import pytest
 from emulators.dynamixel_bus import ALERT_BITS, EmulatedBus
 
 from salamander.constants import JOINT_NAMES
+from salamander_hw.control_table import CURRENT_A_PER_UNIT
 from salamander_hw.dynamixel_bus import (
     BusConfig,
     DynamixelBus,
@@ -316,3 +317,27 @@ def test_hardware_error_bits_names_every_set_bit() -> None:
 
     assert hardware_error_bits(0) == ""
     assert hardware_error_bits(0b1010_0001) == "input voltage (bit 0), overload (bit 5), bit 7"
+
+
+def test_late_replies_are_not_taken_for_the_answers_to_later_requests(emu: EmulatedBus, bus: DynamixelBus) -> None:
+    """A status packet that arrives late belongs to the request that timed out, not to the next.
+
+    Read as the answer to a Hardware Error Status read, a sync-read reply whose present current
+    is -8 (low byte 0xf8) would latch five error bits and stop the robot.
+    """
+    for servo in emu.servos.values():
+        servo.frozen = True
+        servo.set(126, 2, 0xFFF8)
+    state_block = bytes(emu.servos[9].table[126:136])
+    emu.servos[9].late_reply(state_block)
+    assert bus.hardware_errors([9]) == {}
+    emu.servos[9].late_reply(b"\x00")  # a one-byte register's reply inside the sync read
+    reading = bus.read_state()
+    assert reading.alerted == ()
+    np.testing.assert_allclose(reading.current, -8 * CURRENT_A_PER_UNIT * np.array(DIRECTION))
+    emu.servos[9].late_reply(b"\x0a")  # same length: a Bus Watchdog of 10 read as bits 1 and 3
+    with pytest.raises(DynamixelCommError, match="two reads disagree"):
+        bus.hardware_errors([9])
+    assert bus.hardware_errors([9]) == {}
+    emu.servos[9].raise_alert(2)
+    assert bus.hardware_errors([9]) == {9: 1 << 2}
