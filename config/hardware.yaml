@@ -1,7 +1,7 @@
 # ROS 2 parameters of the hardware graph: dynamixel_node + mocap_node (source qualisys) +
 # policy_node + tg_node, all on the wall clock (no simulator, so no /clock: use_sim_time false).
 # `/**/name` matches the node in any namespace. Used by scripts/run_graph.py --setup hardware
-# and salamander_policy's hardware.launch.py. Values marked CALIBRATE belong to one robot and
+# and salamander_bringup's hardware.launch.py. Values marked CALIBRATE belong to one robot and
 # one lab: set them before the first run (names: salamander_hw/hw_params.py, mocap_node.py).
 /**/dynamixel_node:
   ros__parameters:
@@ -54,6 +54,7 @@
     pose_timeout: 0.5
     period_tolerance: 0.01
     reset_stacks_on_command: true
+    trigger: pose             # pose: first body_pose past the period boundary; timer: 0.1 s timer
 /**/tg_node:
   ros__parameters:
     use_sim_time: false
@@ -62,4 +63,5 @@
     ramp_time: 0.5
     initial_phase: [0.0, 0.0, 0.0, 0.0, 0.0]
     period_tolerance: 0.004
+    apply_on_arrival: true    # a new phase_velocity takes effect (and leaves as targets) on arrival
     robot_config: ""

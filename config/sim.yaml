@@ -1,10 +1,10 @@
 # ROS 2 parameters of the simulated graph: sim_node + mocap_node (source sim) + policy_node +
 # tg_node. `/**/name` matches the node in any namespace, so `-r __ns:=/salamander` (or another)
-# needs no edit here. Used by scripts/run_graph.py --setup sim and salamander_policy's
+# needs no edit here. Used by scripts/run_graph.py --setup sim and salamander_bringup's
 # sim.launch.py alike.
 /**/sim_node:
   ros__parameters:
-    # sim_node is the clock (/clock): its own timer runs on the steady clock.
+    # sim_node is the clock (/clock, remapped to <namespace>/clock): its timer runs on the steady clock.
     robot_config: ""          # "" = the repository's config/robot.yaml (training physics)
     real_time_factor: 1.0     # sim seconds per wall second; run_graph.py --real-time-factor
     sim_slice: 0.01           # [s] sim time per step (2 physics steps of 0.005 s)
@@ -23,6 +23,7 @@
     pose_timeout: 0.5         # [s] no body_pose / phase_state for this long -> zero velocities
     period_tolerance: 0.01    # [s] warn when the mean control period drifts from 0.1 s by more
     reset_stacks_on_command: true
+    trigger: pose             # pose: first body_pose past the period boundary; timer: 0.1 s timer
 /**/tg_node:
   ros__parameters:
     use_sim_time: true
@@ -31,4 +32,5 @@
     ramp_time: 0.5            # [s] from the largest phase velocity to zero
     initial_phase: [0.0, 0.0, 0.0, 0.0, 0.0]   # LF, LH, RF, RH, S [rad]
     period_tolerance: 0.004   # [s]
+    apply_on_arrival: true    # a new phase_velocity takes effect (and leaves as targets) on arrival
     robot_config: ""          # target margin and max_rate from config/robot.yaml

@@ -5,8 +5,6 @@ every console script to lib/<pkg>/, where `ros2 run` looks): colcon puts a packa
 in install/setup.bash, on the pip route and on an apt ROS 2 machine alike.
 """
 
-from glob import glob
-
 from setuptools import setup
 
 PACKAGE = "salamander_policy"
@@ -18,7 +16,6 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
-        (f"share/{PACKAGE}/launch", glob("launch/*.py") + glob("launch/*.yaml")),
         ("bin", ["bin/salamander-gait"]),
     ],
     install_requires=["setuptools"],
@@ -31,6 +28,7 @@ setup(
         "console_scripts": [
             "policy_node = salamander_policy.policy_node:main",
             "tg_node = salamander_policy.tg_node:main",
+            "recorder_node = salamander_policy.recorder_node:main",
             "salamander-gait = salamander_policy.gait_cli:main",
         ],
     },

@@ -7,8 +7,10 @@ policy_node stamps each phase_velocity with the stamp of the body_pose it was co
 and tg_node publishes phase_state and joint_targets with one stamp per tick, the phase_state
 carrying the omega that tick applied. So a sample is: body_pose (arrival) -> phase_velocity
 with that pose's stamp -> the first phase_state applying that omega -> the joint_targets of
-the same tick (arrival). It includes what waits on timers: the pose's age at the policy's
-10 Hz tick (poses come at 100 Hz) and the wait for the next 0.02 s TG tick.
+the same tick (arrival). It runs the graph twice: with timers (the pose waits for the policy's
+10 Hz tick, up to a pose interval of 10 ms, and the new velocity for the next 0.02 s TG tick)
+and event-driven as configured (the boundary pose starts the period; the velocity leaves as
+targets on arrival). Both are timed on the same machine in the same call.
 
     scripts/bench_graph_latency.py [--duration 60] [--policy DIR]
 """
@@ -31,21 +33,30 @@ def stamp_key(stamp) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
-def record(duration: float, policy: str | None) -> dict[str, list]:
+MODES = {
+    "timers": {"policy_node": {"trigger": "timer"}, "tg_node": {"apply_on_arrival": False}},
+    "events": {"policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}},
+}
+"""Timer-driven (a 0.1 s policy timer, new velocities wait for the next TG tick) and
+event-driven (the graph's configuration: the boundary pose starts the period, a new velocity
+leaves as targets at once): both run in one benchmark call, one after the other."""
+
+
+def record(duration: float, policy: str | None, mode: dict[str, dict]) -> dict[str, list]:
     import rclpy
     from geometry_msgs.msg import PoseStamped
-    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
 
     from salamander_msgs.msg import GaitCommand, PhaseState, PhaseVelocity
+    from salamander_policy.qos import COMMAND, keep_last
 
-    overrides = {"sim_node": {"real_time_factor": 1.0}}
+    overrides = {"sim_node": {"real_time_factor": 1.0}, **{k: dict(v) for k, v in mode.items()}}
     if policy:
-        overrides["policy_node"] = {"policy": str(Path(policy).resolve())}
+        overrides["policy_node"]["policy"] = str(Path(policy).resolve())
     procs = start_graph("sim", NAMESPACE, overrides, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     rclpy.init()
     node = rclpy.create_node("bench_graph_latency", namespace=NAMESPACE)
-    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    qos = keep_last(100)  # every sample of the streams, not only the newest
     rec: dict[str, list] = {"pose": [], "velocity": [], "state": [], "targets": []}
     now = time.monotonic
     node.create_subscription(PoseStamped, "body_pose", lambda m: rec["pose"].append(
@@ -56,7 +67,7 @@ def record(duration: float, policy: str | None) -> dict[str, list]:
         (now(), stamp_key(m.header.stamp), tuple(m.omega))), qos)
     node.create_subscription(JointState, "joint_targets", lambda m: rec["targets"].append(
         (now(), stamp_key(m.header.stamp))), qos)
-    pub = node.create_publisher(GaitCommand, "gait_command", QoSProfile(depth=10))
+    pub = node.create_publisher(GaitCommand, "gait_command", COMMAND)
     try:
         deadline = now() + 120.0
         while pub.get_subscription_count() == 0 or not rec["pose"]:
@@ -95,6 +106,16 @@ def link(rec: dict[str, list]) -> np.ndarray:
     return 1000.0 * np.array(rows)
 
 
+def summarize(rows: np.ndarray) -> dict:
+    """Median, p99 and max of each column of `link`'s rows [ms]."""
+    summary: dict = {"samples": len(rows)}
+    for k, name in enumerate(("pose_to_phase_velocity_ms", "phase_velocity_to_joint_targets_ms", "total_ms")):
+        summary[name] = {"median": round(float(np.median(rows[:, k])), 2),
+                         "p99": round(float(np.percentile(rows[:, k], 99)), 2),
+                         "max": round(float(rows[:, k].max()), 2)}
+    return summary
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=60.0, help="wall seconds of walking")
@@ -103,17 +124,19 @@ def main() -> int:
     args = parser.parse_args()
     os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)  # away from a lab graph on the default domain
     ensure_ros_environment()
-    rows = link(record(args.duration, args.policy))
-    if len(rows) == 0:
-        print("bench_graph_latency: no linked samples", file=sys.stderr)
-        return 1
-    summary = {"samples": len(rows), "nproc": os.cpu_count(), "load_avg_1min": round(os.getloadavg()[0], 2)}
-    for k, name in enumerate(("pose_to_phase_velocity_ms", "phase_velocity_to_joint_targets_ms", "total_ms")):
-        summary[name] = {"median": round(float(np.median(rows[:, k])), 2),
-                         "p99": round(float(np.percentile(rows[:, k], 99)), 2),
-                         "max": round(float(rows[:, k].max()), 2)}
-        print(f"{name:38s} median {summary[name]['median']:7.2f}  p99 {summary[name]['p99']:7.2f}  "
-              f"max {summary[name]['max']:7.2f}")
+    summary = {"nproc": os.cpu_count()}
+    for name, mode in MODES.items():
+        rows = link(record(args.duration, args.policy, mode))
+        if len(rows) == 0:
+            print(f"bench_graph_latency: no linked samples ({name})", file=sys.stderr)
+            return 1
+        summary[name] = summarize(rows)
+        summary[name]["load_avg_1min"] = round(os.getloadavg()[0], 2)
+        print(f"{name}: {len(rows)} samples")
+        for key, figures in summary[name].items():
+            if isinstance(figures, dict):
+                print(f"  {key:38s} median {figures['median']:7.2f}  p99 {figures['p99']:7.2f}  "
+                      f"max {figures['max']:7.2f}")
     print(json.dumps(summary))
     return 0
 

@@ -2,7 +2,7 @@
 """Benchmark: the real-time factor sim_node achieves, alone and with the walking graph.
 
 For each requested real_time_factor, sim_node runs (with config/sim.yaml) and this script
-measures sim time (/clock) against the wall clock over --duration seconds after a warm-up.
+measures sim time (the graph's clock) against the wall clock over --duration seconds after a warm-up.
 A request far above what the machine can do (1000) shows the ceiling. With --graph the other
 three nodes run too and the policy walks (gait 1), which is what the tests and the demo load
 the machine with. Prints one line per run and a JSON summary.
@@ -25,10 +25,10 @@ NAMESPACE = "/salamander_bench"
 
 def measure(rtf: float, duration: float, graph: bool, policy: str | None) -> dict:
     import rclpy
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
 
     from salamander_msgs.msg import GaitCommand
+    from salamander_policy.qos import COMMAND, keep_last
 
     overrides = {"sim_node": {"real_time_factor": float(rtf)}}
     if policy:
@@ -39,10 +39,10 @@ def measure(rtf: float, duration: float, graph: bool, policy: str | None) -> dic
     rclpy.init()
     node = rclpy.create_node("bench_sim_rtf", namespace=NAMESPACE)
     samples: list[tuple[float, float]] = []
-    node.create_subscription(Clock, "/clock", lambda m: samples.append(
-        (time.monotonic(), m.clock.sec + m.clock.nanosec * 1e-9)), QoSProfile(depth=10))
-    pub = node.create_publisher(GaitCommand, "gait_command", QoSProfile(
-        depth=10, reliability=ReliabilityPolicy.RELIABLE))
+    # run_graph remaps the graph's /clock into its namespace: this node's relative "clock"
+    node.create_subscription(Clock, "clock", lambda m: samples.append(
+        (time.monotonic(), m.clock.sec + m.clock.nanosec * 1e-9)), keep_last(10))
+    pub = node.create_publisher(GaitCommand, "gait_command", COMMAND)
     try:
         deadline = time.monotonic() + 120.0
         while not samples or (graph and pub.get_subscription_count() == 0):

@@ -12,32 +12,25 @@ by scripts/demo.sh; works against any running graph (sim or hardware) in --names
 import argparse
 import csv
 import json
-import math
 import sys
 import threading
 import time
 from pathlib import Path
 
-import matplotlib
 import numpy as np
 import rclpy
 from geometry_msgs.msg import PoseStamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from salamander.constants import BODY_PARTS, GAIT_PERIOD, LEGS
 from salamander.gaits import gait
 from salamander.quaternion import yaw_from_quaternion
 from salamander_msgs.msg import GaitCommand, PhaseState
+from salamander_policy.qos import COMMAND, keep_last
 from salamander_train import metrics
+from salamander_train.run_figures import write_run_figures
 
-matplotlib.use("Agg")  # files only, no display needed
-import matplotlib.pyplot as plt
-
-# Deeper than the graph's keep-last 1: the plots want every sample. gait_command: RELIABLE,
-# VOLATILE, depth 10, as the policy node subscribes.
-RECORD = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE)
-COMMAND = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+RECORD = keep_last(200)  # deeper than the graph's keep-last 1: the plots want every sample
 
 
 class Recorder:
@@ -73,6 +66,11 @@ class Recorder:
     def now(self) -> float:
         return max(self.poses[-1][0] if self.poses else 0.0, self.states[-1][0] if self.states else 0.0)
 
+    def policy_listens(self) -> bool:
+        """The policy node reads gait_command (a recorder_node on the topic does not count)."""
+        readers = self.node.get_subscriptions_info_by_topic(self.pub.topic_name)
+        return any(r.node_name == "policy_node" for r in readers)
+
     def close(self) -> None:
         self.executor.shutdown(timeout_sec=1.0)
         self.thread.join(timeout=2.0)
@@ -104,36 +102,7 @@ def write_outputs(out: Path, poses: np.ndarray, states: np.ndarray,
             w.writerow([f"{t[k]:.3f}", active[k], f"{xy[0][k]:.4f}", f"{xy[1][k]:.4f}", f"{yaw_t[k]:.4f}",
                         int(states[k, 1]), *[f"{v:.4f}" for v in states[k, 2:12]]])
 
-    fig, ax = plt.subplots(figsize=(6, 6))
-    bounds = [s for s, _ in switches] + [t[-1]]
-    for (start, number), end in zip(switches, bounds[1:], strict=True):
-        sel = (poses[:, 0] >= start) & (poses[:, 0] <= end)
-        ax.plot(poses[sel, 1], poses[sel, 2], label=f"gait {number} ({gait(number).name})")
-        if sel.any():
-            ax.plot(poses[sel, 1][0], poses[sel, 2][0], "k.", ms=6)
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_title("body trajectory (world frame)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "trajectory.png", dpi=120)
-    plt.close(fig)
-
-    fig, axes = plt.subplots(len(BODY_PARTS), 1, figsize=(9, 7), sharex=True)
-    for j, (ax, name) in enumerate(zip(axes, BODY_PARTS, strict=True)):
-        ax.plot(t - t[0], states[:, 2 + j], ".", ms=1)
-        ax.set_ylabel(name)
-        ax.set_ylim(0, 2 * math.pi)
-        for start, number in switches:
-            ax.axvline(start - t[0], color="k", lw=0.6)
-            if j == 0:
-                ax.text(start - t[0], 2 * math.pi, f" {number}", va="bottom", fontsize=8)
-    axes[-1].set_xlabel("sim time [s]")
-    fig.suptitle("phases [rad] (vertical lines: gait switches)")
-    fig.tight_layout()
-    fig.savefig(out / "phases.png", dpi=120)
-    plt.close(fig)
+    write_run_figures(out, poses, states, switches)  # the same figures as `plot recording`
 
 
 def gait_quality(states: np.ndarray, switches: list[tuple[float, int]], segment: float) -> list[dict]:
@@ -174,7 +143,7 @@ def main() -> int:
     rec = Recorder(args.namespace)
     try:
         wait(lambda: rec.poses and rec.states, args.timeout, "body_pose / phase_state")
-        wait(lambda: rec.pub.get_subscription_count() > 0, args.timeout, "policy node (gait_command)")
+        wait(rec.policy_listens, args.timeout, "policy node (gait_command)")
         time.sleep(0.5)  # let the match settle in both directions before the first command
         switches = []
         for number in gaits:

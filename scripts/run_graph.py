@@ -1,9 +1,15 @@
 #!/usr/bin/env python3
 """Start the salamander graph as processes (the pip route: no `ros2 launch` there).
 
-The same executables and parameter files as salamander_policy/launch/{sim,hardware}.launch.py:
+The same executables, parameter files, clock remap and DDS settings as
+salamander_bringup/launch/{sim,hardware}.launch.py, all from salamander_bringup.graph:
 
     scripts/run_graph.py --setup sim [--namespace /salamander] [--real-time-factor 3]
+        [--domain-id N] [--discovery LOCALHOST|SUBNET] [--record FILE.mcap]
+
+Discovery stays on this machine unless `--discovery SUBNET` (a lab network); the domain is
+`--domain-id`, else the environment's ROS_DOMAIN_ID, else 0. Every node subscribes to its own
+namespace's clock (`<namespace>/clock`), so two sim graphs in two namespaces do not share one.
 
 Ctrl-C (or SIGTERM) is forwarded to every node as SIGINT, so each shuts rclpy down cleanly;
 a node that does not stop within 5 s is killed. A node that exits on its own stops the whole
@@ -21,12 +27,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 INSTALL = ROOT / "install"
 VENV = ROOT / ".venv"
-NODES = {
-    "sim": [("salamander_sim", "sim_node"), ("salamander_mocap", "mocap_node"),
-            ("salamander_policy", "tg_node"), ("salamander_policy", "policy_node")],
-    "hardware": [("salamander_hw", "dynamixel_node"), ("salamander_mocap", "mocap_node"),
-                 ("salamander_policy", "tg_node"), ("salamander_policy", "policy_node")],
-}
+# The graph module from this checkout's source (plain Python, importable before any build).
+sys.path.insert(0, str(ROOT / "salamander_bringup"))
+from salamander_bringup import graph  # noqa: E402
 
 
 def ros_environment() -> dict[str, str]:
@@ -43,7 +46,7 @@ def ros_environment() -> dict[str, str]:
     prepend("PYTHONPATH", [p / "lib" / py / "site-packages" for p in prefixes])
     prepend("LD_LIBRARY_PATH", [p / "lib" for p in prefixes])
     prepend("AMENT_PREFIX_PATH", [*prefixes, VENV])
-    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")  # Jazzy's default is SUBNET
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", graph.DEFAULT_DISCOVERY)  # Jazzy's default is SUBNET
     env.setdefault("PYTHONUNBUFFERED", "1")
     return env
 
@@ -63,12 +66,16 @@ def ensure_ros_environment() -> None:
 
 def node_command(setup: str, package: str, executable: str, namespace: str,
                  params: dict[str, object] | None = None) -> list[str]:
-    """The node's executable with config/<setup>.yaml, the namespace and `-p` overrides."""
+    """The node's executable with config/<setup>.yaml, the namespace, the graph's remaps (its
+    clock) and `-p` overrides.
+    """
     exe = INSTALL / package / "lib" / package / executable
     if not exe.exists():
         raise SystemExit(f"run_graph: {exe} missing: run scripts/setup.sh")
-    cmd = [str(exe), "--ros-args", "--params-file", str(ROOT / "config" / f"{setup}.yaml"),
-           "-r", f"__ns:={namespace}"]
+    namespace = graph.namespace(namespace)
+    cmd = [str(exe), "--ros-args", "--params-file", str(graph.params_file(setup)), "-r", f"__ns:={namespace}"]
+    for src, dst in graph.remappings(namespace):
+        cmd += ["-r", f"{src}:={dst}"]
     for key, value in (params or {}).items():
         cmd += ["-p", f"{key}:={value!r}" if isinstance(value, float) else f"{key}:={value}"]
     return cmd
@@ -79,7 +86,7 @@ def start_graph(setup: str, namespace: str, overrides: dict[str, dict] | None = 
     """Start the nodes of `setup` (or `only` those); `overrides` maps executable -> parameters."""
     env = ros_environment()
     procs = []
-    for package, executable in NODES[setup]:
+    for package, executable in graph.nodes(setup):
         if only is not None and executable not in only:
             continue
         cmd = node_command(setup, package, executable, namespace, (overrides or {}).get(executable))
@@ -87,6 +94,13 @@ def start_graph(setup: str, namespace: str, overrides: dict[str, dict] | None = 
         procs.append((executable, subprocess.Popen(cmd, env=env, cwd=ROOT, start_new_session=True,
                                                    **popen)))
     return procs
+
+
+def start_recorder(setup: str, namespace: str, path: Path) -> tuple[str, subprocess.Popen]:
+    """recorder_node writing `path`, in the graph's namespace and on its clock (sim time in sim)."""
+    cmd = node_command(setup, "salamander_policy", "recorder_node", namespace,
+                       {"path": str(path), "use_sim_time": setup == "sim"})
+    return "recorder_node", subprocess.Popen(cmd, env=ros_environment(), cwd=ROOT, start_new_session=True)
 
 
 def stop(procs: list[tuple[str, subprocess.Popen]]) -> None:
@@ -104,14 +118,53 @@ def stop(procs: list[tuple[str, subprocess.Popen]]) -> None:
             p.wait()
 
 
+def checked(check):
+    """An argparse type from one of graph's checks: its ValueError becomes the usage error."""
+
+    def parse(text: str):
+        try:
+            return check(text)
+        except ValueError as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
+
+    parse.__name__ = check.__name__  # argparse names the type in its messages
+    return parse
+
+
+def dds_settings(parser: argparse.ArgumentParser, args: argparse.Namespace) -> dict[str, str]:
+    """ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE from the options (the domain from the
+    environment when not given); a bad ROS_DOMAIN_ID in the environment is a usage error too.
+    """
+    try:
+        return graph.dds_environment(graph.domain_id(args.domain_id), args.discovery)
+    except ValueError as err:
+        parser.error(f"{err} (give --domain-id)")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--setup", choices=sorted(NODES), required=True)
-    parser.add_argument("--namespace", default="/salamander")
+    parser.add_argument("--setup", choices=sorted(graph.SETUPS), required=True)
+    parser.add_argument("--namespace", type=checked(graph.namespace), default=graph.DEFAULT_NAMESPACE)
+    parser.add_argument("--domain-id", type=checked(graph.domain_id), default=None,
+                        help=f"ROS_DOMAIN_ID 0..{graph.MAX_DOMAIN_ID} (default: the environment's, else 0)")
+    parser.add_argument("--discovery", type=str.upper, choices=graph.DISCOVERY_RANGES,
+                        default=graph.DEFAULT_DISCOVERY,
+                        help="LOCALHOST: this machine only (default); SUBNET: a lab network")
     parser.add_argument("--real-time-factor", type=float, default=None,
                         help="sim only: overrides config/sim.yaml's real_time_factor")
     parser.add_argument("--policy", default=None, help="policy directory (default: policies/default)")
+    parser.add_argument("--record", type=Path, default=None, metavar="FILE.mcap",
+                        help="also record the graph's topics to this MCAP file (docs/INTERFACES.md)")
     args = parser.parse_args()
+    if args.record is not None:
+        from salamander.mcap_writer import RecordingPathError, check_output_path
+
+        try:
+            args.record = check_output_path(args.record)
+        except RecordingPathError as err:
+            parser.error(f"--record {err}")
+    dds = dds_settings(parser, args)
+    os.environ.update(dds)  # for the node processes and anything else this script starts
     overrides: dict[str, dict] = {}
     if args.real_time_factor is not None:  # a float: `-p x:=3` would make it an integer parameter
         overrides["sim_node"] = {"real_time_factor": float(args.real_time_factor)}
@@ -125,9 +178,12 @@ def main() -> int:
 
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
-    procs = start_graph(args.setup, args.namespace, overrides)
-    print(f"run_graph: {args.setup} graph in {args.namespace}: {', '.join(n for n, _ in procs)} "
-          "(Ctrl-C stops all)", flush=True)
+    # The recorder first, so that it is listening when the graph's first messages go out.
+    procs = [start_recorder(args.setup, args.namespace, args.record)] if args.record else []
+    procs += start_graph(args.setup, args.namespace, overrides)
+    print(f"run_graph: {args.setup} graph in {args.namespace} (domain {dds['ROS_DOMAIN_ID']}, "
+          f"discovery {dds['ROS_AUTOMATIC_DISCOVERY_RANGE']}, clock {graph.clock_topic(args.namespace)}): "
+          f"{', '.join(n for n, _ in procs)} (Ctrl-C stops all)", flush=True)
     rc = 0
     while not stopping:
         ended = [(n, p.returncode) for n, p in procs if p.poll() is not None]

@@ -25,6 +25,7 @@ import pytest
 WORKSPACE = Path(__file__).resolve().parents[1]
 INSTALL = WORKSPACE / "install"
 VENV = WORKSPACE / ".venv"
+BRINGUP = WORKSPACE / "salamander_bringup"  # salamander_bringup.graph: the graph's node list
 PYTHON = str(VENV / "bin" / "python") if (VENV / "bin" / "python").exists() else sys.executable
 PY_DIR = f"python{sys.version_info.major}.{sys.version_info.minor}"
 # 100..199: clear of the default domain 0 and below the 232 limit of DDS port mapping.
@@ -86,11 +87,13 @@ def configure_test_process() -> None:
     os.environ["ROS_DOMAIN_ID"] = str(DOMAIN_ID)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     prefixes = install_prefixes()
-    if not prefixes:
-        return
     for site in reversed([p / "lib" / PY_DIR / "site-packages" for p in prefixes]):
         if site.is_dir() and str(site) not in sys.path:
             sys.path.insert(0, str(site))
+    # The graph module from the source, ahead of its installed copy: what scripts/run_graph.py reads.
+    sys.path.insert(0, str(BRINGUP))
+    if not prefixes:
+        return
     os.environ["AMENT_PREFIX_PATH"] = _prepend(
         os.environ.get("AMENT_PREFIX_PATH"), [*prefixes, VENV]
     )
@@ -228,6 +231,10 @@ class RosGraph:
     def start_python(self, name: str, code: str, *args: str) -> Process:
         """Run a Python snippet with the workspace environment (small helper nodes in tests)."""
         return self._start(name, [PYTHON, "-c", code, *args])
+
+    def start_script(self, name: str, script: Path, *args: str) -> Process:
+        """Run a Python script (scripts/run_graph.py) with the workspace environment."""
+        return self._start(name, [PYTHON, str(script), *args])
 
     def stop(self) -> None:
         """Stop every process, newest first."""

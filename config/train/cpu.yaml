@@ -6,7 +6,6 @@ notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: an update of 42,000 transitions with 20 epochs takes minutes on 2 cores, and many small updates learn faster per wall-clock second"
   network: "[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update cost"
   epochs: "5 epochs instead of 20, matching the 13x smaller batch (rsl-rl's default)"
-  learning_rate: "adaptive (KL-targeted, desired_kl 0.01) from 1e-3 instead of a fixed 1e-3: a fixed 1e-3 on 13x smaller batches is unstable"
   iterations: "2,301 updates (7.4 M control steps) instead of 100,000 episodes (30 M steps): what two CPU cores give in about 1.5 h"
 env:
   num_envs: 64
@@ -28,7 +27,7 @@ ppo:
   entropy_coef: 0.01
   learning_rate: 1.0e-3
   max_grad_norm: 1.0
-  schedule: adaptive
+  schedule: fixed
   desired_kl: 0.01
 runner:
   num_steps_per_env: 50

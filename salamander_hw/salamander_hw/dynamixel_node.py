@@ -15,21 +15,21 @@ Status read at once; any set bit latches FAULT with torque off on every servo, a
 """
 
 import functools
+import sys
 import time
 import traceback
 from collections.abc import Callable
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import Node, State, TransitionCallbackReturn
-from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from salamander_hw import hw_params
 from salamander_hw.dynamixel_bus import DynamixelBus, DynamixelError, ServoFaultError, ServoHealth
 from salamander_hw.safety import LATCHED, Mode, SafetyMonitor, order_targets
+from salamander_policy.node_main import run_node
+from salamander_policy.qos import STREAM
 
 HEALTH_EVERY = 5  # control cycles between two round-robin health reads (one servo each)
 
@@ -73,9 +73,9 @@ class DynamixelNode(Node):
         self.timer = None
         self.state_pub = self.create_publisher(JointState, "joint_states", 10)
         self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        # keep-last 1: only the newest target matters; RELIABLE (the default) so that
-        # `ros2 topic pub` and the TG node, both reliable, match.
-        self.create_subscription(JointState, "joint_targets", self.on_targets, QoSProfile(depth=1))
+        # keep-last 1: only the newest target matters; RELIABLE so that `ros2 topic pub` and the
+        # TG node, both reliable, match.
+        self.create_subscription(JointState, "joint_targets", self.on_targets, STREAM)
         self.create_service(Trigger, "~/emergency_stop", self.on_emergency_stop)
         self.create_service(Trigger, "~/reset", self.on_reset)
         self.create_timer(1.0, self.publish_diagnostics)
@@ -338,26 +338,18 @@ def autostart(node: DynamixelNode) -> bool:
     return node.trigger_configure() == success and node.trigger_activate() == success
 
 
-def main(args: list[str] | None = None) -> None:
+def start(node: DynamixelNode) -> bool:
+    """With `autostart`, configure and activate before spinning; False (exit 1) if that fails."""
+    if node.settings.autostart and not autostart(node):
+        node.get_logger().fatal("autostart failed: the node is not active (the cause is logged above)")
+        return False
+    return True
+
+
+def main(args: list[str] | None = None) -> int:
     """Run the node; torque goes off however it ends. Exit code 1 if autostart fails."""
-    rclpy.init(args=args)
-    node = DynamixelNode()
-    failed = False
-    try:
-        if node.settings.autostart and not autostart(node):
-            failed = True
-            node.get_logger().fatal("autostart failed: the node is not active (the cause is logged above)")
-        else:
-            rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.release()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    if failed:
-        raise SystemExit(1)
+    return run_node(DynamixelNode, args, name="dynamixel_node", start=start, close=DynamixelNode.release)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

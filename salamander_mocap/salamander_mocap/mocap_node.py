@@ -8,13 +8,11 @@ sees it; the policy node then finds body_pose stale and holds the phases.
 
 import asyncio
 import math
+import sys
 import threading
 
-import rclpy
 from geometry_msgs.msg import PoseStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from salamander.pose import body_pose_from_girdles
 from salamander.pose_guard import PoseGuard
@@ -24,12 +22,9 @@ from salamander_mocap.qualisys_source import (
     QualisysSource,
     stream_rate,
 )
+from salamander_policy.node_main import run_node
 from salamander_policy.parameters import declare
-
-# Sensor-data-like: keep only the newest pose. RELIABLE, unlike rclpy's qos_profile_sensor_data
-# (BEST_EFFORT), because a best-effort publisher cannot serve the default (reliable)
-# subscribers of the policy node or `ros2 topic echo`; on loopback/LAN reliable costs nothing.
-POSE_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE)
+from salamander_policy.qos import STREAM
 
 
 class MocapNode(Node):
@@ -41,7 +36,7 @@ class MocapNode(Node):
         source = declare(self, "source", "sim", "where poses come from: 'sim' (sim/girdle_positions) "
                          "or 'qualisys' (QTM real-time protocol)")
         self.frame_id = declare(self, "frame_id", "world", "frame_id of body_pose")
-        self.pub = self.create_publisher(PoseStamped, "body_pose", POSE_QOS)
+        self.pub = self.create_publisher(PoseStamped, "body_pose", STREAM)
         self.guard = PoseGuard()
         self.qualisys: QualisysSource | None = None
         self.loop: asyncio.AbstractEventLoop | None = None
@@ -50,7 +45,7 @@ class MocapNode(Node):
             # Imported here: only the sim branch needs the generated message package.
             from salamander_msgs.msg import GirdlePositions
 
-            self.create_subscription(GirdlePositions, "sim/girdle_positions", self.on_girdles, POSE_QOS)
+            self.create_subscription(GirdlePositions, "sim/girdle_positions", self.on_girdles, STREAM)
         elif source == "qualisys":
             self.start_qualisys()
         else:
@@ -125,19 +120,10 @@ class MocapNode(Node):
             self.thread.join(timeout=2.0)
 
 
-def main(args: list[str] | None = None) -> None:
-    """Spin until Ctrl-C or external shutdown."""
-    rclpy.init(args=args)
-    node = MocapNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.stop()
-        node.destroy_node()
-        rclpy.try_shutdown()
+def main(args: list[str] | None = None) -> int:
+    """Spin until Ctrl-C, SIGTERM or external shutdown; exit code 1 for an unknown `source`."""
+    return run_node(MocapNode, args, name="mocap_node", refuse=(ValueError,), close=MocapNode.stop)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -115,6 +115,10 @@ def _spin_until(node, done, timeout: float) -> bool:
     return True
 
 
+POLICY_NODE = "policy_node"
+"""The node a gait command is for; the CLI waits for it, not for any subscriber."""
+
+
 def publish(namespace: str, request: Request, timeout: float) -> int:
     """Publish once a subscriber matched, and wait until it acknowledged the sample."""
     from rclpy.duration import Duration
@@ -125,8 +129,13 @@ def publish(namespace: str, request: Request, timeout: float) -> int:
     node = _node(namespace)
     try:
         pub = node.create_publisher(GaitCommand, "gait_command", COMMAND)
-        if not _spin_until(node, lambda: pub.get_subscription_count() > 0, timeout):
-            print(f"{PROG}: error: nobody subscribes to {pub.topic_name} after {timeout:g} s "
+
+        def policy_listens() -> bool:  # a recorder subscribes too: it must not count as the robot
+            readers = node.get_subscriptions_info_by_topic(pub.topic_name)
+            return pub.get_subscription_count() > 0 and any(r.node_name == POLICY_NODE for r in readers)
+
+        if not _spin_until(node, policy_listens, timeout):
+            print(f"{PROG}: error: no {POLICY_NODE} subscribes to {pub.topic_name} after {timeout:g} s "
                   "(is the graph running, in this namespace and ROS_DOMAIN_ID?)", file=sys.stderr)
             return EXIT_UNANSWERED
         msg = GaitCommand(gait=request.gait, translate=request.translate, heading=request.heading,

@@ -1,5 +1,9 @@
 """policy_node: gait command, body pose and phases in; phase velocities out every 0.1 s.
 
+A control period starts when the first body_pose at or past its boundary arrives (parameter
+`trigger: pose`, salamander.timing.ControlSchedule), so the pose does not wait for a timer;
+`trigger: timer` runs the period on a 0.1 s timer instead.
+
 All numbers come from the core: `parse_gait_command` validates commands, `PolicyRunner` holds
 the training PhaseController (num = 1) and decides standby / stale / reset, the loaded policy
 (policy.pt on torch or policy.onnx on ONNX Runtime: parameter `backend`) maps observations to
@@ -10,22 +14,23 @@ use_sim_time is set (config/sim.yaml), so the 0.1 s period is sim time like in t
 import sys
 
 import numpy as np
-import rclpy
-import torch
 from geometry_msgs.msg import PoseStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from salamander.command import parse_gait_command
 from salamander.constants import CTRL_DT, OBS_DIM
-from salamander.policy_io import PolicyFileError
+from salamander.policy_metadata import PolicyFileError
 from salamander.policy_onnx import load_policy_backend
 from salamander.policy_runner import DEFAULT_POLICY, PolicyRunner
 from salamander.quaternion import yaw_from_quaternion
-from salamander.timing import PeriodMonitor
+from salamander.timing import ControlSchedule, PeriodMonitor
 from salamander_msgs.msg import GaitCommand, PhaseState, PhaseVelocity
+from salamander_policy.node_main import run_node
 from salamander_policy.parameters import declare
 from salamander_policy.qos import COMMAND, STREAM
+
+TRIGGERS = ("pose", "timer")
+WATCHDOG_GRACE = 0.05  # [s] a period this late without a pose runs on the watchdog
 
 
 class PolicyNode(Node):
@@ -44,10 +49,18 @@ class PolicyNode(Node):
                              "stacks when the gait command changes"))
         backend = str(declare(self, "backend", "torch", "inference backend of the exported policy: "
                               "'torch' (policy.pt) or 'onnx' (policy.onnx)"))
+        trigger = str(declare(self, "trigger", "pose", "what starts a control period: 'pose' (the "
+                              "first body_pose at or past the period boundary, a watchdog when poses "
+                              "stop) or 'timer' (a 0.1 s timer on its own phase)"))
+        if trigger not in TRIGGERS:
+            raise ValueError(f"parameter trigger: {trigger!r}, expected one of {TRIGGERS}")
         policy = load_policy_backend(path, backend)  # refuses a mismatched joint order, period, ...
         if policy.action_space != "phase":
             raise PolicyFileError(f"{path}: action_space {policy.action_space!r}, this node needs 'phase'")
-        torch.set_num_threads(1)  # one thread: steady inference latency next to the sim
+        if backend == "torch":
+            import torch  # only here: the onnx backend runs where torch is not installed
+
+            torch.set_num_threads(1)  # one thread: steady inference latency next to the sim
         # The first forward pass is slow (lazy allocation): pay it now, not in the first control
         # period, where it would block the executor long enough to age every input past the timeout.
         policy(np.zeros((1, OBS_DIM)))
@@ -58,7 +71,11 @@ class PolicyNode(Node):
         self.create_subscription(GaitCommand, "gait_command", self.on_command, COMMAND)
         self.create_subscription(PoseStamped, "body_pose", self.on_pose, STREAM)
         self.create_subscription(PhaseState, "phase_state", self.on_phase, STREAM)
-        self.create_timer(CTRL_DT, self.on_timer)
+        self.schedule = ControlSchedule(CTRL_DT, WATCHDOG_GRACE) if trigger == "pose" else None
+        if self.schedule is None:
+            self.create_timer(CTRL_DT, self.on_period)
+        else:
+            self.create_timer(CTRL_DT / 5, self.on_watchdog)
         meta = policy.metadata
         self.get_logger().info(f"ready: policy {path} (iteration {meta.get('iteration')}, backend "
                                f"{backend}), waiting for a gait command")
@@ -84,11 +101,18 @@ class PolicyNode(Node):
                                       "rejected so far)", throttle_duration_sec=1.0)
             return
         self.pose_stamp = msg.header.stamp
+        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        if self.schedule is not None and self.schedule.on_input(stamp, self.now()):
+            self.on_period()
 
     def on_phase(self, msg: PhaseState) -> None:
         self.runner.on_phase(np.array(msg.phase), self.now())
 
-    def on_timer(self) -> None:
+    def on_watchdog(self) -> None:
+        if self.schedule.on_timer(self.now()):
+            self.on_period()  # no pose for a period: the runner decides (stale inputs)
+
+    def on_period(self) -> None:
         now = self.now()
         drift = self.monitor.tick(now)
         if drift is not None:
@@ -106,22 +130,8 @@ class PolicyNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    """Spin until Ctrl-C or external shutdown; exit code 1 when the policy is refused."""
-    rclpy.init(args=args)
-    try:
-        node = PolicyNode()
-    except PolicyFileError as err:
-        rclpy.logging.get_logger("policy_node").fatal(f"refusing to start: {err}")
-        rclpy.try_shutdown()
-        return 1
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Spin until Ctrl-C, SIGTERM or external shutdown; exit code 1 when the policy is refused."""
+    return run_node(PolicyNode, args, name="policy_node", refuse=(PolicyFileError, ValueError))
 
 
 if __name__ == "__main__":

@@ -6,22 +6,24 @@ ramp of small target steps instead of one 10 Hz jump (which excites the PD servo
 after every full control period equals the training phase, a new phase velocity is applied
 within 0.02 s of its arrival (with a 0.1 s TG it could wait a whole period), and it matches the
 50 Hz servo loop of dynamixel_node. The mode machine, limits and ramp are the core's
-PhaseGenerator; the timer runs on the node clock (sim time under use_sim_time).
+PhaseGenerator; the timer runs on the node clock (sim time under use_sim_time). A new
+phase_velocity takes effect at its arrival (`apply_on_arrival`), so the joint targets it
+causes leave at once instead of at the next tick.
 """
 
 import sys
 
 import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.time import Time
 from sensor_msgs.msg import JointState
 
 from salamander.constants import JOINT_NAMES, NUM_PHASES
-from salamander.phase_generator import PhaseGenerator, TgSettings
+from salamander.phase_generator import Mode, PhaseGenerator, TgSettings
 from salamander.robot import load_robot_config, target_bounds
 from salamander.timing import PeriodMonitor
 from salamander_msgs.msg import PhaseState, PhaseVelocity
+from salamander_policy.node_main import run_node
 from salamander_policy.parameters import declare
 from salamander_policy.qos import STREAM
 
@@ -42,6 +44,9 @@ class TgNode(Node):
                                                   "[rad] phases at start, order LF LH RF RH S"))
         tolerance = float(declare(self, "period_tolerance", 0.004, "[s] warn when the mean TG period "
                                   "drifts from `period` by more", 0.0, 1.0))
+        self.apply_on_arrival = bool(declare(self, "apply_on_arrival", True, "a new phase_velocity "
+                                             "takes effect at its arrival (a tick then, the timer "
+                                             "restarted) instead of at the next timer tick"))
         robot = load_robot_config(declare(self, "robot_config", "", "robot YAML with the target margin "
                                           "and max_rate; empty: the repository's config/robot.yaml") or None)
         lower, upper = target_bounds(robot.targets.margin)
@@ -51,25 +56,46 @@ class TgNode(Node):
         self.state_pub = self.create_publisher(PhaseState, "phase_state", STREAM)
         self.target_pub = self.create_publisher(JointState, "joint_targets", STREAM)
         self.create_subscription(PhaseVelocity, "phase_velocity", self.on_velocity, STREAM)
-        self.create_timer(period, self.on_timer)
+        self.timer = self.create_timer(period, self.on_timer)
         self.get_logger().info(f"ready: period {period} s, STAND until the first phase_velocity")
 
     def now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
     def on_velocity(self, msg: PhaseVelocity) -> None:
-        # Freshness by receive time on this node's clock: a dead policy node stops the messages.
-        reason = self.tg.command(np.array(msg.omega), self.now())
+        """Take new phase velocities; with `apply_on_arrival`, publish the tick they start.
+
+        The phases are integrated with the old velocities up to the arrival, then a zero-length
+        step applies the new ones, so the phase trajectory is the one a timer tick at the
+        arrival would give; the timer restarts from here and keeps the `period` spacing.
+        """
+        clock_now = self.get_clock().now()
+        now = clock_now.nanoseconds * 1e-9  # freshness by receive time: a dead policy stops them
+        before = self.tg.mode
+        if self.apply_on_arrival and before is not Mode.STAND:
+            self.tg.step(now)
+        reason = self.tg.command(np.array(msg.omega), now)
         if reason is not None:
             self.get_logger().warning(f"phase_velocity rejected: {reason}", throttle_duration_sec=1.0)
+            return
+        if self.apply_on_arrival:
+            self.timer.reset()
+            self.advance(clock_now, before)
 
     def on_timer(self) -> None:
         clock_now = self.get_clock().now()
-        now = clock_now.nanoseconds * 1e-9
-        drift = self.monitor.tick(now)
+        drift = self.monitor.tick(clock_now.nanoseconds * 1e-9)
         if drift is not None:
             self.get_logger().warning(f"TG period {drift:.4f} s, configured {self.tg.s.period} s")
-        before = self.tg.mode
+        self.advance(clock_now)
+
+    def advance(self, clock_now: Time, before: Mode | None = None) -> None:
+        """Step the phase generator to `clock_now` and publish phase_state and joint_targets.
+
+        `before` is the mode to log a change from (default: the mode now).
+        """
+        now = clock_now.nanoseconds * 1e-9
+        before = self.tg.mode if before is None else before
         mode = self.tg.step(now)
         if mode is not before:
             self.get_logger().info(f"mode {before.name} -> {mode.name}")
@@ -83,17 +109,8 @@ class TgNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    """Spin until Ctrl-C or external shutdown."""
-    rclpy.init(args=args)
-    node = TgNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Spin until Ctrl-C, SIGTERM or external shutdown (salamander_policy.node_main)."""
+    return run_node(TgNode, args, name="tg_node")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 
 It is the graph's clock: every tick it advances whole sim slices (SimRunner, the training
 model and config/robot.yaml) and publishes /clock, so the other nodes, with use_sim_time, run
-their 0.1 s / 0.02 s timers on sim time. Its own timer therefore runs on the steady clock, and
+their 0.1 s / 0.02 s timers on sim time (the launchers remap /clock to <namespace>/clock for the
+whole graph: salamander_bringup.graph). Its own timer therefore runs on the steady clock, and
 real_time_factor > 1 makes the whole graph run faster than real time. `viewer: true` opens
 MuJoCo's passive viewer on the simulated robot where a display exists (salamander_sim.viewer).
 """
@@ -10,13 +11,10 @@ MuJoCo's passive viewer on the simulated robot where a display exists (salamande
 import sys
 import time
 
-import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
@@ -24,12 +22,10 @@ from salamander.constants import JOINT_NAMES
 from salamander.robot import load_robot_config
 from salamander.sim_runner import RealTimePacer, SimRunner
 from salamander_msgs.msg import GirdlePositions
+from salamander_policy.node_main import run_node
 from salamander_policy.parameters import declare
+from salamander_policy.qos import STREAM
 from salamander_sim.viewer import SimViewer
-
-# Newest sample only, RELIABLE so any subscriber matches (rclpy's own /clock subscription is
-# BEST_EFFORT, which a reliable publisher serves too); same profile as salamander_policy.qos.
-STREAM = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE)
 
 
 class SimNode(Node):
@@ -58,7 +54,7 @@ class SimNode(Node):
         self.state_every = max(1, round(1.0 / (state_rate * slice_dt)))
         self.slice_ns = round(slice_dt * 1e9)
         self.dropped = 0
-        self.clock_pub = self.create_publisher(ClockMsg, "/clock", STREAM)  # absolute: one clock
+        self.clock_pub = self.create_publisher(ClockMsg, "/clock", STREAM)  # remapped per graph namespace
         self.state_pub = self.create_publisher(JointState, "joint_states", STREAM)
         self.girdle_pub = self.create_publisher(GirdlePositions, "sim/girdle_positions", STREAM)
         self.create_subscription(JointState, "joint_targets", self.on_targets, STREAM)
@@ -111,21 +107,16 @@ class SimNode(Node):
         self.girdle_pub.publish(girdles)
 
 
+def close(node: SimNode) -> None:
+    """Close the viewer window and the simulation."""
+    if node.viewer is not None:
+        node.viewer.close()
+    node.runner.close()
+
+
 def main(args: list[str] | None = None) -> int:
-    """Spin until Ctrl-C or external shutdown."""
-    rclpy.init(args=args)
-    node = SimNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node.viewer is not None:
-            node.viewer.close()
-        node.runner.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Spin until Ctrl-C, SIGTERM or external shutdown (salamander_policy.node_main)."""
+    return run_node(SimNode, args, name="sim_node", close=close)
 
 
 if __name__ == "__main__":

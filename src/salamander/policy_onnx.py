@@ -6,24 +6,21 @@ policy including the distribution's mean), one self-contained file (weights insi
 data file), a dynamic batch axis, input `observation` [N, obs_dim] float32 and output `action`
 [N, action_dim]. policy.json names the file, the opset and the tensor names under `onnx`, and
 the ONNX loader checks the same metadata as the torch loader before it checks the graph.
+Loading and running it needs numpy and onnxruntime only, not torch.
 """
 
 import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import torch
 
-from salamander.policy_io import (
-    METADATA_FILE,
-    Policy,
-    PolicyFileError,
-    load_policy,
-    policy_directory,
-    read_metadata,
-)
+from salamander.policy_metadata import METADATA_FILE, PolicyFileError, policy_directory, read_metadata
+
+if TYPE_CHECKING:  # torch only where a policy is exported or run on torch
+    from salamander.policy_io import Policy
 
 ONNX_FILE = "policy.onnx"
 OPSET = 18
@@ -45,13 +42,15 @@ def _write_atomic(path: Path, data: bytes) -> None:
     tmp.replace(path)
 
 
-def export_onnx(policy: Policy, directory: str | Path) -> Path:
+def export_onnx(policy: "Policy", directory: str | Path) -> Path:
     """Write `policy.onnx` for a loaded policy into its directory and record it in policy.json.
 
     The TorchScript-based exporter (dynamo=False) keeps the weights inside the one file: the
     dynamo exporter of torch >= 2.9 moves them into a separate .onnx.data file.
     """
     import io
+
+    import torch
 
     directory = Path(directory)
     meta_path = directory / METADATA_FILE
@@ -121,9 +120,14 @@ def load_onnx_policy(path: str | Path, threads: int = 1) -> OnnxPolicy:
     return OnnxPolicy(session, meta)
 
 
-def load_policy_backend(path: str | Path, backend: str = "torch") -> Policy | OnnxPolicy:
-    """The policy of a directory run with `backend` ('torch': policy.pt, 'onnx': policy.onnx)."""
+def load_policy_backend(path: str | Path, backend: str = "torch") -> "Policy | OnnxPolicy":
+    """The policy of a directory run with `backend` ('torch': policy.pt, 'onnx': policy.onnx).
+
+    torch is imported for the torch backend only: the ONNX one runs where torch is absent.
+    """
     if backend == "torch":
+        from salamander.policy_io import load_policy
+
         return load_policy(path)
     if backend == "onnx":
         return load_onnx_policy(path)

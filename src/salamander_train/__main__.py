@@ -38,6 +38,7 @@ def _configured(args: argparse.Namespace) -> "TrainConfig":
 
 
 def _train(args: argparse.Namespace) -> None:
+    from salamander_train.distributed import world_from_env
     from salamander_train.train import train
 
     cfg = _configured(args)
@@ -48,7 +49,8 @@ def _train(args: argparse.Namespace) -> None:
                    else f"runs/{args.preset}_{variant}_seed{args.seed}")
     final = train(cfg, run_dir, args.seed, args.resume, args.device, args.iterations,
                   preset=args.preset)
-    print(final)
+    if world_from_env().main:  # under torchrun: once, not once per rank
+        print(final)
 
 
 def _model(args: argparse.Namespace) -> None:

@@ -168,8 +168,12 @@ def success_lines(block: dict) -> str:
     failed = ", ".join(map(str, block["failed_gaits"])) or "none"
     verdict = "MET" if block["meets_bar"] else "NOT MET"
     scope = "" if block["repertoire_complete"] else " (only part of the repertoire was evaluated)"
+    quality = block["gait_quality"]
+    q_failed = ", ".join(map(str, quality["failed_gaits"])) or "none"
     return (f"success bar: {verdict}{scope}; failed gaits: {failed}\n"
-            + "\n".join(f"  {k}: {v}" for k, v in block["criteria"].items()))
+            + "\n".join(f"  {k}: {v}" for k, v in block["criteria"].items())
+            + f"\ngait quality: {'MET' if quality['passed'] else 'NOT MET'}; failed gaits: {q_failed}\n"
+            + "\n".join(f"  {k}: {v}" for k, v in quality["criteria"].items()))
 
 
 def rounded(x):

@@ -8,6 +8,8 @@
   printed in its panel (paper, Fig. "cov": Ours against w/o Cov. under the backward command).
 - `curves`: training reward curves from TensorBoard logs, mean +- half std over a window
   (paper, Fig. "rwd").
+- `recording`: the demo's trajectory.png and phases.png from an MCAP recording of the graph
+  (`scripts/run_graph.py --record`), read back by salamander_train.recording.
 The drawing functions take recorded arrays, not policies, so that `experiment report` draws the
 same figures from committed records without rolling anything out. matplotlib is imported inside
 the functions (Agg backend) so that the CLI starts fast.
@@ -24,7 +26,7 @@ from salamander.controllers import controller_class
 from salamander.gaits import CATEGORIES, GAITS
 from salamander.pose import pose_change
 from salamander_train.checkpoint import load_any
-from salamander_train.cli import check_output_file, cli_errors, fail, positive, random_seed
+from salamander_train.cli import check_output_dir, check_output_file, cli_errors, fail, positive, random_seed
 from salamander_train.evaluate import parse_gait_sequence
 from salamander_train.files import atomic_write
 from salamander_train.metrics import circular_span
@@ -272,6 +274,19 @@ def plot_curves(args: argparse.Namespace) -> None:
     save_figure(fig, args.out)
 
 
+def plot_recording(args: argparse.Namespace) -> None:
+    from salamander_train.recording import demo_window, read_run
+    from salamander_train.run_figures import write_run_figures
+
+    check_output_dir(args.out, "--out")
+    run = read_run(args.mcap, args.namespace)
+    poses, states, switches = demo_window(run, args.segment)
+    print(f"{args.mcap}: {run.namespace}: {len(run.poses)} body_pose, {len(run.states)} phase_state, "
+          f"gaits {' -> '.join(str(g) for _, g in switches)}")
+    for path in write_run_figures(args.out, poses, states, switches):
+        print(f"wrote {path}")
+
+
 def add_parser(sub) -> None:
     p = sub.add_parser("plot", help="trajectory, phase-evolution and training-curve figures (PNG)")
     modes = p.add_subparsers(dest="figure", required=True)
@@ -305,3 +320,14 @@ def add_parser(sub) -> None:
     c.add_argument("--out", required=True, help="output PNG")
     c.add_argument("--window", type=positive(int), default=20, help="smoothing window [iterations]")
     c.set_defaults(func=plot_curves)
+
+    r = modes.add_parser("recording", help="the demo's trajectory and phase figures from an MCAP recording "
+                                           "of the graph (scripts/run_graph.py --record)")
+    r.add_argument("--mcap", required=True, help="the recording (.mcap)")
+    r.add_argument("--out", required=True, help="output directory: trajectory.png, phases.png")
+    r.add_argument("--namespace", default=None,
+                   help="the graph's namespace (default: the only one in the file)")
+    r.add_argument("--segment", type=positive(float), default=None,
+                   help="sim seconds drawn after the last gait switch, as the demo's --segment "
+                        "(default: to the end of the recording)")
+    r.set_defaults(func=plot_recording)

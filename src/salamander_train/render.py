@@ -94,6 +94,25 @@ def caption(frames: list[np.ndarray], text: str) -> list[np.ndarray]:
     return out
 
 
+GIF_COLOURS = 64
+
+
+def write_gif(path: Path, frames: list[np.ndarray], fps: float) -> None:
+    """A looping GIF with one 64-colour palette for all frames and no dithering.
+
+    A palette per frame with dithering (the usual default) makes every pixel change from frame
+    to frame, which GIF cannot compress; one undithered palette keeps a walking robot's video
+    at about a third of the size.
+    """
+    from PIL import Image
+
+    images = [Image.fromarray(f) for f in frames]
+    palette = images[len(images) // 2].quantize(colors=GIF_COLOURS, method=Image.Quantize.MEDIANCUT)
+    indexed = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    indexed[0].save(path, format="GIF", save_all=True, append_images=indexed[1:],
+                    duration=round(1000.0 / fps), loop=0, optimize=True)
+
+
 def write_video(path: Path, frames: list[np.ndarray], fps: float) -> None:
     """MP4 (H.264, imageio-ffmpeg's own ffmpeg) or GIF (looping), by the suffix of `path`."""
     import imageio.v3 as iio
@@ -102,7 +121,7 @@ def write_video(path: Path, frames: list[np.ndarray], fps: float) -> None:
 
     def write(tmp: Path) -> None:
         if suffix == ".gif":
-            iio.imwrite(tmp, frames, extension=".gif", duration=1000.0 / fps, loop=0)
+            write_gif(tmp, frames, fps)
         else:
             # The temporary name hides the suffix from ffmpeg: name the container.
             iio.imwrite(tmp, frames, extension=".mp4", plugin="FFMPEG", fps=fps, codec="libx264",

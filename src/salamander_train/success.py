@@ -3,6 +3,10 @@
 Translational gaits (1-4, 11-22) must hold their direction and move; in-place rotations (5, 6)
 must turn the commanded way without wandering off; curved gaits (7-10) must turn the commanded
 way while making progress along the commanded direction.
+
+Gait quality is the paper's other result, how the robot walks: on forward and backward every
+leg sweeps its phase circle (coverage over the last T*) without reversing, and on every gait
+the legs cover most of it; a policy that meets the headings by chattering its legs fails here.
 """
 
 from salamander.gaits import GAITS
@@ -12,6 +16,10 @@ MAX_DEVIATION_ANGLE_DEG = 10.0
 MIN_SPEED_MPS = 0.02
 MAX_DEVIATION_DISTANCE_M = 0.25
 MIN_YAW_RATE_RPS = 0.05
+SWEEP_GAITS = (1, 2)
+MIN_SWEEP_COVERAGE = 0.85
+MAX_SWEEP_REVERSALS_PER_S = 0.2
+MIN_MEAN_COVERAGE = 0.7
 
 CRITERIA = {
     "translational": f"mean deviation_angle_deg <= {MAX_DEVIATION_ANGLE_DEG:g} and "
@@ -19,6 +27,11 @@ CRITERIA = {
     "rotational": f"mean deviation_distance_m <= {MAX_DEVIATION_DISTANCE_M:g} and mean yaw_rate_rps "
                   f"of the commanded sign with |mean| >= {MIN_YAW_RATE_RPS:g}",
     "curved": "mean yaw_rate_rps of the commanded sign and mean progress_m > 0",
+}
+QUALITY_CRITERIA = {
+    "sweep": f"gaits {', '.join(map(str, SWEEP_GAITS))}: every leg's mean leg_coverage >= "
+             f"{MIN_SWEEP_COVERAGE:g} and leg_reversals_per_s <= {MAX_SWEEP_REVERSALS_PER_S:g}",
+    "coverage": f"every gait: mean over the legs of leg_coverage >= {MIN_MEAN_COVERAGE:g}",
 }
 
 
@@ -55,4 +68,32 @@ def success_block(results: list[tuple[Command, dict]]) -> dict:
     complete = all(g.number in evaluated for g in GAITS)
     passed = bool(per_gait) and not failed
     return {"passed": passed, "repertoire_complete": complete, "meets_bar": passed and complete,
-            "failed_gaits": failed, "criteria": CRITERIA, "gaits": per_gait}
+            "failed_gaits": failed, "criteria": CRITERIA, "gaits": per_gait,
+            "gait_quality": quality_block(results)}
+
+
+def quality_checks(command: Command, entry: dict) -> dict[str, bool] | None:
+    """Gait-quality checks of a repertoire gait's summary; None for a custom command or STOP and
+    for a joint-space policy (no phases).
+    """
+    if command.gait == 0 or entry.get("leg_coverage") is None:
+        return None
+    coverage = [v["mean"] for v in entry["leg_coverage"].values()]
+    checks = {"coverage": sum(coverage) / len(coverage) >= MIN_MEAN_COVERAGE}
+    if command.gait in SWEEP_GAITS:
+        reversals = [v["mean"] for v in entry["leg_reversals_per_s"].values()]
+        checks["sweep"] = (min(coverage) >= MIN_SWEEP_COVERAGE
+                           and max(reversals) <= MAX_SWEEP_REVERSALS_PER_S)
+    return checks
+
+
+def quality_block(results: list[tuple[Command, dict]]) -> dict:
+    """Per-gait gait-quality verdicts and the overall one (every evaluated gait)."""
+    per_gait = []
+    for command, entry in results:
+        checks = quality_checks(command, entry)
+        if checks is not None:
+            per_gait.append({"gait": command.gait, "passed": all(checks.values()), "checks": checks})
+    failed = [g["gait"] for g in per_gait if not g["passed"]]
+    return {"passed": bool(per_gait) and not failed, "failed_gaits": failed,
+            "criteria": QUALITY_CRITERIA, "gaits": per_gait}

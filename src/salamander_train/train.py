@@ -3,6 +3,7 @@
 import contextlib
 import dataclasses
 import json
+import os
 import re
 import signal
 import sys
@@ -20,6 +21,18 @@ from salamander.env import SalamanderEnv
 from salamander.policy_io import PolicyFileError, load_checkpoint
 from salamander.robot import RobotConfig, load_robot_config
 from salamander_train.cli import UsageError
+from salamander_train.distributed import (
+    DataParallelRunner,
+    DigestLog,
+    World,
+    barrier,
+    distributed_record,
+    process_group,
+    rank_device,
+    rank_env_config,
+    rank_seed,
+    world_from_env,
+)
 from salamander_train.presets import TrainConfig
 from salamander_train.provenance import code_commit, code_dirty
 
@@ -66,17 +79,24 @@ def run_dir_checkpoint(run_dir: Path, resume: bool) -> Path | None:
 
 
 def resolved_config(cfg: TrainConfig, robot_cfg: RobotConfig, preset: str | None, seed: int,
-                    device: str) -> dict:
-    """What config.yaml records, as the plain data that reading the file back gives."""
+                    device: str, distributed: dict | None = None) -> dict:
+    """What config.yaml records, as the plain data that reading the file back gives.
+
+    `distributed` (world size, envs per rank) is recorded for a multi-process run only; `train`
+    always holds the preset's settings for the whole run (num_envs of all ranks together).
+    """
     resolved = {"preset": preset, "train": dataclasses.asdict(cfg),
                 "robot": dataclasses.asdict(robot_cfg), "seed": seed, "device": device}
+    if distributed is not None:
+        resolved["distributed"] = distributed
     return yaml.safe_load(yaml.safe_dump(resolved, sort_keys=False))
 
 
-NOT_SETTINGS: tuple[str, ...] = ("preset", "train.notes", "device")
+NOT_SETTINGS: tuple[str, ...] = ("preset", "train.notes", "device", "distributed")
 """config.yaml keys a resumed session may change: the preset's name or path (a renamed copy of
-the same settings trains the same), the preset's free-text notes, and the learner's device (a
-run started on a CPU may go on on a GPU).
+the same settings trains the same), the preset's free-text notes, the learner's device (a run
+started on a CPU may go on on a GPU) and the number of processes (the batch of all ranks
+together, which the preset sets, stays the same).
 """
 
 
@@ -145,10 +165,11 @@ def _zero_output_bias(runner: OnPolicyRunner) -> None:
 class _Progress:
     """One live line: iteration, steps/s, mean episode reward, ETA (rsl-rl's own block -> log)."""
 
-    def __init__(self, runner: OnPolicyRunner, start: int, total: int, steps_per_it: int):
+    def __init__(self, runner: OnPolicyRunner, start: int, total: int, steps_per_it: int,
+                 shown: bool = True):
         self.runner, self.steps_per_it = runner, steps_per_it
         self.bar = tqdm(total=total, initial=start, unit="it", file=sys.stderr,
-                        dynamic_ncols=True, desc="train")
+                        dynamic_ncols=True, desc="train", disable=not shown)
         self._log = runner.logger.log
         runner.logger.log = self.log
 
@@ -165,63 +186,92 @@ def _raise_interrupt(signum, frame) -> None:
     raise KeyboardInterrupt
 
 
+def _learn(runner: OnPolicyRunner, progress: _Progress, start: int, remaining: int, fresh: bool,
+           run_dir: Path, world: World) -> bool:
+    """Run the updates; returns whether Ctrl-C or SIGTERM stopped them. A stopped run keeps what
+    it learned: rank 0 saves the last completed update, which --resume goes on from.
+    """
+    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    try:
+        if remaining:
+            runner.learn(remaining, init_at_random_ep_len=fresh)
+    except KeyboardInterrupt:
+        if world.main and progress.bar.n > start:  # the bar counts completed iterations
+            runner.current_learning_iteration = progress.bar.n - 1
+            runner.save(str(run_dir / f"model_{progress.bar.n - 1}.pt"))
+        return True
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        progress.bar.close()
+    return False
+
+
+def _start_runner(cfg: TrainConfig, env: SalamanderEnv, run_dir: Path, device: str,
+                  ckpt: dict | None, checkpoint: Path | None) -> tuple[OnPolicyRunner, int]:
+    """The runner, restored from the checkpoint or freshly initialised, and its first iteration."""
+    runner = DataParallelRunner(env, runner_config(cfg), log_dir=str(run_dir), device=device)
+    if ckpt is None:
+        _zero_output_bias(runner)
+        return runner, 0
+    restore_runner(runner, ckpt, checkpoint)
+    start = runner.current_learning_iteration + 1
+    runner.current_learning_iteration = start
+    return runner, start
+
+
 def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
           iterations: int | None = None, preset: str | None = None) -> Path:
     """Train (or continue) a run in `run_dir`; returns the final checkpoint path.
 
     `preset` (the name or file it was loaded from) and the code's commit go into the run's
-    records, so an exported policy can say what trained it.
+    records, so an exported policy can say what trained it. Under torchrun every rank calls this
+    with the same arguments: each steps its share of the envs with seed + rank, and only rank 0
+    writes into `run_dir` (distributed.py).
     """
+    world = world_from_env()
+    env_cfg = rank_env_config(cfg.env, cfg.ppo.num_mini_batches, cfg.runner.num_steps_per_env, world)
+    own_seed = rank_seed(seed, world)
+    device = rank_device(device, world)
     checkpoint = run_dir_checkpoint(run_dir, resume)
     ckpt = load_checkpoint(checkpoint) if checkpoint is not None else None
     robot_cfg = load_robot_config()
-    resolved = resolved_config(cfg, robot_cfg, preset, seed, device)
+    shared = distributed_record(world, env_cfg, device) if world.distributed else None
+    resolved = resolved_config(cfg, robot_cfg, preset, seed, device, shared)
     recorded = resume and check_resume_config(run_dir, resolved)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    if not recorded:
-        (run_dir / "config.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
-    torch.manual_seed(seed)
-    np.random.seed(seed)
-    env = SalamanderEnv(cfg.env, robot_cfg, seed=seed)
-    rcfg = runner_config(cfg)
-    with open(run_dir / "train.log", "a") as log_file, contextlib.redirect_stdout(log_file):
-        runner = OnPolicyRunner(env, rcfg, log_dir=str(run_dir), device=device)
-        start = 0
-        if ckpt is not None:
-            restore_runner(runner, ckpt, checkpoint)
-            start = runner.current_learning_iteration + 1
-            runner.current_learning_iteration = start
-        else:
-            _zero_output_bias(runner)
-        total = iterations if iterations is not None else cfg.runner.max_iterations
-        remaining = max(total - start, 0)
-        steps_per_it = cfg.env.num_envs * cfg.runner.num_steps_per_env
-        progress = _Progress(runner, start, total, steps_per_it)
-        t0 = time.time()
-        started_at = datetime.now(UTC).isoformat(timespec="seconds")
-        commit, dirty = code_commit(), code_dirty()  # the code this session starts with
-        interrupted = False
-        previous = signal.signal(signal.SIGTERM, _raise_interrupt)
-        try:
-            if remaining:
-                runner.learn(remaining, init_at_random_ep_len=checkpoint is None)
-        except KeyboardInterrupt:  # Ctrl-C or SIGTERM: keep what was learned, --resume goes on
-            interrupted = True
-            if progress.bar.n > start:  # the bar counts completed iterations
-                runner.current_learning_iteration = progress.bar.n - 1
-                runner.save(str(run_dir / f"model_{progress.bar.n - 1}.pt"))
-        finally:
-            signal.signal(signal.SIGTERM, previous)
-            progress.bar.close()
+    with process_group(world, device):
+        if world.main:
+            run_dir.mkdir(parents=True, exist_ok=True)
+            if not recorded:
+                (run_dir / "config.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
+        torch.manual_seed(own_seed)
+        np.random.seed(own_seed)
+        env = SalamanderEnv(env_cfg, robot_cfg, seed=own_seed)
+        log_path = run_dir / "train.log" if world.main else os.devnull
+        with open(log_path, "a") as log_file, contextlib.redirect_stdout(log_file):
+            runner, start = _start_runner(cfg, env, run_dir, device, ckpt, checkpoint)
+            total = iterations if iterations is not None else cfg.runner.max_iterations
+            steps_per_it = cfg.env.num_envs * cfg.runner.num_steps_per_env
+            DigestLog(runner, world).write("start", start)
+            progress = _Progress(runner, start, total, steps_per_it, shown=world.main)
+            t0 = time.time()
+            started_at = datetime.now(UTC).isoformat(timespec="seconds")
+            commit, dirty = code_commit(), code_dirty()  # the code this session starts with
+            interrupted = _learn(runner, progress, start, max(total - start, 0), checkpoint is None,
+                                 run_dir, world)
+        if not interrupted:
+            barrier(world)  # rank 0 has saved the final checkpoint
     elapsed = time.time() - t0
     final = latest_checkpoint(run_dir)
-    done = progress.bar.n - start
-    summary = {"iterations": progress.bar.n, "interrupted": interrupted,
-               "env_steps_this_session": done * steps_per_it,
-               "wall_clock_s_this_session": round(elapsed, 1), "checkpoint": final.name,
-               "started_at": started_at, "preset": preset, "code_commit": commit,
-               "code_dirty": dirty}
-    with open(run_dir / "sessions.jsonl", "a") as f:
-        f.write(json.dumps(summary) + "\n")
+    if world.main:
+        done = progress.bar.n - start
+        summary = {"iterations": progress.bar.n, "interrupted": interrupted,
+                   "env_steps_this_session": done * steps_per_it,
+                   "wall_clock_s_this_session": round(elapsed, 1), "checkpoint": final.name,
+                   "started_at": started_at, "preset": preset, "code_commit": commit,
+                   "code_dirty": dirty}
+        if world.distributed:
+            summary["world_size"] = world.size
+        with open(run_dir / "sessions.jsonl", "a") as f:
+            f.write(json.dumps(summary) + "\n")
     env.close()
     return final

@@ -36,11 +36,12 @@ from ros_graph import WORKSPACE, BackgroundNode, requires_ros
 
 from salamander.constants import JOINT_NAMES, OMEGA_MAX, TG_AMPLITUDE
 from salamander.tg import rest_posture
+from salamander_bringup import graph as bringup
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, requires_ros]
 
 NAMESPACE = "/salamander_test_hw_graph"
-HARDWARE = WORKSPACE / "config" / "hardware.yaml"
+HARDWARE = bringup.params_file("hardware")
 POLICY = Path(os.environ.get("SALAMANDER_TEST_POLICY") or WORKSPACE / "policies" / "default")
 WALK_TIME = 20.0  # [s] of gait 1
 # [m] in WALK_TIME: that the loop walks the body forward, not how fast. In wall-clock time the
@@ -151,19 +152,17 @@ EMULATOR_BUS_WATCHDOG_20MS = 127  # 2.54 s
 
 
 def start_nodes(graph, serial_port: str, qtm_port: int) -> dict:
-    """The four hardware-setup nodes with config/hardware.yaml; the lab's addresses overridden, and
-    the bus failure and Bus Watchdog tolerances for the in-process emulator."""
-    common = dict(params_file=HARDWARE, namespace=NAMESPACE)
-    return {
-        "dynamixel_node": graph.start("salamander_hw", "dynamixel_node", **common,
-                                      params={"port": serial_port, "autostart": True,
-                                              "max_comm_failures": EMULATOR_COMM_FAILURES,
-                                              "bus_watchdog_20ms": EMULATOR_BUS_WATCHDOG_20MS}),
-        "mocap_node": graph.start("salamander_mocap", "mocap_node", **common,
-                                  params={"qualisys_host": "127.0.0.1", "qualisys_port": qtm_port}),
-        "tg_node": graph.start("salamander_policy", "tg_node", **common),
-        "policy_node": graph.start("salamander_policy", "policy_node", **common, params={"policy": str(POLICY)}),
-    }  # fmt: skip
+    """The hardware setup's nodes (salamander_bringup.graph) with config/hardware.yaml; the lab's
+    addresses overridden, and the bus failure and Bus Watchdog tolerances for the in-process emulator."""
+    params = {
+        "dynamixel_node": {"port": serial_port, "autostart": True, "max_comm_failures": EMULATOR_COMM_FAILURES,
+                           "bus_watchdog_20ms": EMULATOR_BUS_WATCHDOG_20MS},
+        "mocap_node": {"qualisys_host": "127.0.0.1", "qualisys_port": qtm_port},
+        "policy_node": {"policy": str(POLICY)},
+    }
+    return {executable: graph.start(package, executable, params_file=HARDWARE, namespace=NAMESPACE,
+                                    remaps=dict(bringup.remappings(NAMESPACE)), params=params.get(executable))
+            for package, executable in bringup.nodes("hardware")}  # fmt: skip
 
 
 def test_gait_1_walks_the_emulated_robot_forward_in_closed_loop(graph, ros_context) -> None:

@@ -1,7 +1,7 @@
 """Test-side helpers for the node graph: start it as processes, talk to it from pytest.
 
-Not a test module. `start_sim_graph` starts the four sim-setup executables with
-config/sim.yaml (like scripts/run_graph.py); `GraphClient` is an rclpy node of the test
+Not a test module. `start_sim_graph` starts the sim setup's executables (salamander_bringup.graph)
+with config/sim.yaml and the namespace's clock, like scripts/run_graph.py; `GraphClient` is an rclpy node of the test
 process, spun in a background thread, that records body_pose, phase_state and phase_velocity
 with their sim-time stamps and publishes gait commands. The clock the tests wait on is the
 newest body_pose stamp, i.e. sim time as the graph sees it.
@@ -19,11 +19,12 @@ import numpy as np
 import pytest
 from ros_graph import WORKSPACE, BackgroundNode, RosGraph
 
+from salamander_bringup import graph as bringup
+
 NAMESPACE = "/salamander_test"
 SIM_PARAMS = WORKSPACE / "config" / "sim.yaml"
 POLICY = Path(os.environ.get("SALAMANDER_TEST_POLICY") or WORKSPACE / "policies" / "default")
-NODES = (("salamander_sim", "sim_node"), ("salamander_mocap", "mocap_node"),
-         ("salamander_policy", "tg_node"), ("salamander_policy", "policy_node"))
+NODES = bringup.nodes("sim")
 
 
 def require_policy() -> Path:
@@ -33,21 +34,23 @@ def require_policy() -> Path:
     return POLICY
 
 
-def start_node(graph: RosGraph, package: str, executable: str, rtf: float, **params: object):
-    """Start one node of the sim setup in NAMESPACE; `params` override config/sim.yaml."""
+def start_node(graph: RosGraph, package: str, executable: str, rtf: float, namespace: str = NAMESPACE,
+               remaps: dict[str, str] | None = None, **params: object):
+    """Start one node of the sim setup in `namespace` on its clock; `params` override config/sim.yaml."""
     if executable == "sim_node":
         params = {"real_time_factor": float(rtf), **params}
     if executable == "policy_node":
         params = {"policy": str(POLICY), **params}
-    return graph.start(package, executable, params_file=SIM_PARAMS, namespace=NAMESPACE,
-                       params=params)
+    return graph.start(package, executable, params_file=SIM_PARAMS, namespace=namespace,
+                       remaps={**dict(bringup.remappings(namespace)), **(remaps or {})}, params=params)
 
 
-def start_sim_graph(graph: RosGraph, rtf: float, overrides: dict[str, dict] | None = None) -> dict:
+def start_sim_graph(graph: RosGraph, rtf: float, overrides: dict[str, dict] | None = None,
+                    namespace: str = NAMESPACE) -> dict:
     """Start sim, mocap, TG and policy nodes; wait until each says it is ready."""
     procs = {}
     for package, executable in NODES:
-        procs[executable] = start_node(graph, package, executable, rtf,
+        procs[executable] = start_node(graph, package, executable, rtf, namespace,
                                        **(overrides or {}).get(executable, {}))
     for name, proc in procs.items():
         ready = "ready" if name != "mocap_node" else None

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from graph_client import NAMESPACE, NODES, SIM_PARAMS, GraphClient, require_policy, start_node
+from graph_client import NAMESPACE, NODES, GraphClient, require_policy, start_node
 from ros_graph import BackgroundNode, RosGraph, requires_ros
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, requires_ros]
@@ -81,8 +81,7 @@ def walking(states: np.ndarray) -> bool:
 def start_graph(graph: RosGraph) -> None:
     for package, executable in NODES:
         if executable == "mocap_node":
-            graph.start(package, executable, params_file=SIM_PARAMS, namespace=NAMESPACE,
-                        remaps={"body_pose": "mocap/body_pose"})
+            start_node(graph, package, executable, RTF, remaps={"body_pose": "mocap/body_pose"})
         else:
             extra = {"state_rate": 50.0} if executable == "sim_node" else {}
             proc = start_node(graph, package, executable, RTF, **extra)

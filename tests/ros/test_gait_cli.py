@@ -69,7 +69,7 @@ def test_command_reaches_a_subscriber(ros_context, args, fields):
     from salamander_msgs.msg import GaitCommand
     from salamander_policy.qos import COMMAND
 
-    node = rclpy.create_node("gait_probe", namespace=NAMESPACE, context=ros_context)
+    node = rclpy.create_node("policy_node", namespace=NAMESPACE, context=ros_context)  # stands in
     got: list[GaitCommand] = []
     node.create_subscription(GaitCommand, "gait_command", got.append, COMMAND)
     try:
@@ -100,7 +100,27 @@ def test_policy_node_takes_the_named_gait(graph):
 def test_no_subscriber_exits_1_and_says_so():
     r = gait_cli("1", "--namespace", NAMESPACE + "_nobody", "--timeout", "1")
     assert r.returncode == 1
-    assert f"nobody subscribes to {NAMESPACE}_nobody/gait_command after 1 s" in r.stderr
+    assert f"no policy_node subscribes to {NAMESPACE}_nobody/gait_command after 1 s" in r.stderr
     r = gait_cli("reset", "--namespace", NAMESPACE + "_nobody", "--timeout", "1")
     assert r.returncode == 1
     assert f"service {NAMESPACE}_nobody/dynamixel_node/reset not available" in r.stderr
+
+
+def test_a_subscriber_that_is_not_the_policy_does_not_count(ros_context):
+    """A recorder listens to gait_command too; a command it alone hears would be lost."""
+    import rclpy
+
+    from salamander_msgs.msg import GaitCommand
+    from salamander_policy.qos import COMMAND
+
+    namespace = NAMESPACE + "_recorder_only"
+    node = rclpy.create_node("recorder_node", namespace=namespace, context=ros_context)
+    node.create_subscription(GaitCommand, "gait_command", lambda m: None, COMMAND)
+    try:
+        proc = gait_cli("1", "--namespace", namespace, "--timeout", "2", wait=False)
+        assert spin_until(node, lambda: proc.poll() is not None, 60)
+        _, err = proc.communicate()
+        assert proc.returncode == 1
+        assert f"no policy_node subscribes to {namespace}/gait_command after 2 s" in err
+    finally:
+        node.destroy_node()

@@ -13,31 +13,23 @@ change would be ignored): described with a description and, for numbers, a range
 by SetParameters with the reason, as `ros2 param set` would be.
 """
 
-import importlib.util
 import math
 
 import pytest
 import yaml
 from graph_client import require_policy
-from ros_graph import WORKSPACE, RosGraph, call_service, requires_ros, spin_until
+from ros_graph import RosGraph, call_service, requires_ros, spin_until
+
+from salamander_bringup import graph as bringup
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, requires_ros]
 
-PACKAGES = {
-    "sim_node": "salamander_sim",
-    "mocap_node": "salamander_mocap",
-    "policy_node": "salamander_policy",
-    "tg_node": "salamander_policy",
-    "dynamixel_node": "salamander_hw",
-}
+PACKAGES = {executable: package for nodes in bringup.SETUPS.values() for package, executable in nodes}
 
 
 def setup_nodes(setup: str) -> set[str]:
-    """Executables scripts/run_graph.py starts for `setup` (the file's users)."""
-    spec = importlib.util.spec_from_file_location("run_graph", WORKSPACE / "scripts" / "run_graph.py")
-    run_graph = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(run_graph)
-    return {executable for _, executable in run_graph.NODES[setup]}
+    """Executables the launchers start for `setup` (the file's users)."""
+    return {executable for _, executable in bringup.nodes(setup)}
 
 
 def sections(path) -> dict[str, dict]:
@@ -104,7 +96,7 @@ def test_every_key_is_a_declared_parameter_and_applied(setup, tmp_path, ros_cont
     import rclpy
 
     require_policy()  # policy_node loads it at start
-    path = WORKSPACE / "config" / f"{setup}.yaml"
+    path = bringup.params_file(setup)
     files = sections(path)
     assert set(files) == setup_nodes(setup), f"{path.name}: sections {sorted(files)}"
     namespace = f"/salamander_params_{setup}"

@@ -70,7 +70,7 @@ def in_start_frame(poses: np.ndarray) -> np.ndarray:
     return np.stack([c * dx + s * dy, -s * dx + c * dy, dyaw], axis=1)
 
 
-def test_e_graph_trajectory_matches_the_training_env(graph, ros_context):
+def test_graph_trajectory_matches_the_training_env(graph, ros_context):
     policy_dir = require_policy()
     start_sim_graph(graph, rtf=1.0)
     client = GraphClient(ros_context)

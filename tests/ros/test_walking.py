@@ -203,27 +203,27 @@ def test_stands_and_publishes_nothing_before_the_first_command(walk):
     assert not np.any(walk.velocities[:, 0] < walk.t["forward"][0])
 
 
-def test_a_forward_gait_moves_forward(walk):
+def test_forward_gait_moves_forward(walk):
     forward, left, _ = displacement_in_start_frame(walk.poses_in("forward"))
     print(f"gait 1: {forward:.3f} m forward, {left:.3f} m left in {SEGMENT} s; wall {walk.wall}")
     assert forward > MIN_FORWARD
     assert abs(left) < MAX_DRIFT_RATIO * forward
 
 
-def test_a_right_lateral_gait_moves_toward_minus_y(walk):
+def test_right_lateral_gait_moves_toward_minus_y(walk):
     forward, left, _ = displacement_in_start_frame(walk.poses_in("right"))
     print(f"gait 4: {forward:.3f} m forward, {left:.3f} m left in {SEGMENT} s")
     assert -left > MIN_LATERAL
     assert abs(forward) < MAX_LATERAL_DRIFT_RATIO * -left
 
 
-def test_a_clockwise_gait_turns_clockwise(walk):
+def test_clockwise_gait_turns_clockwise(walk):
     forward, left, dyaw = displacement_in_start_frame(walk.poses_in("clockwise"))
     print(f"gait 5: yaw {dyaw:.3f} rad, moved ({forward:.3f}, {left:.3f}) m in {SEGMENT} s")
     assert dyaw < -MIN_TURN
 
 
-def test_b_phases_are_continuous_across_switches(walk):
+def test_phases_are_continuous_across_switches(walk):
     s = walk.states
     t, phase = s[:, 0], s[:, 2:7]
     steps = np.abs(np.angle(np.exp(1j * np.diff(phase, axis=0))))
@@ -241,7 +241,7 @@ def test_b_phases_are_continuous_across_switches(walk):
         assert walking(around), f"not walking through the switch to {name}"
 
 
-def test_c_invalid_commands_are_rejected_and_the_gait_goes_on(walk):
+def test_invalid_commands_are_rejected_and_the_gait_goes_on(walk):
     log = walk.logs["policy_node"].splitlines()
     rejected = [line for line in log if "gait command rejected" in line]
     assert len(rejected) == 3, walk.logs["policy_node"]
@@ -276,7 +276,7 @@ def test_stale_body_pose_gives_zero_velocities_then_resumes(walk):
     assert walking(back), walk.not_walking_report("pose back", skip=RESTART_SKIP)
 
 
-def test_d_killed_policy_node_ramps_to_hold_and_a_restart_resumes(walk):
+def test_killed_policy_node_ramps_to_hold_and_a_restart_resumes(walk):
     assert walk.alive_after_kill == {"sim_node": True, "mocap_node": True, "tg_node": True,
                                      "policy_node": False}
     s = walk.states_in("policy dead")

@@ -8,7 +8,7 @@ import pytest
 from salamander_train import metrics
 from salamander_train.evaluate import summarize
 from salamander_train.rollout import Command, Rollouts
-from salamander_train.success import gait_checks, success_block
+from salamander_train.success import gait_checks, quality_checks, success_block
 
 
 def _pose(*rows):
@@ -189,3 +189,35 @@ def test_stop_is_not_judged_and_complete_repertoire_is_reported():
                                              0.1, progress=0.1)) for n in range(1, 23)]
     block = success_block(results)
     assert block["repertoire_complete"] and block["passed"] and block["meets_bar"]
+
+
+def _quality(coverage, reversals):
+    legs = ("LF", "LH", "RF", "RH")
+    return {"leg_coverage": {leg: _ms(c) for leg, c in zip(legs, coverage, strict=True)},
+            "leg_reversals_per_s": {leg: _ms(r) for leg, r in zip(legs, reversals, strict=True)}}
+
+
+@pytest.mark.parametrize(("gait", "coverage", "reversals", "checks"), [
+    (1, (0.98, 0.98, 0.98, 0.98), (0.0, 0.0, 0.0, 0.0), {"coverage": True, "sweep": True}),
+    # the two-leg drive: mean 0.69 < 0.7, two legs at 0.40 < 0.85
+    (1, (0.40, 0.98, 0.40, 0.98), (0.42, 0.0, 0.42, 0.0), {"coverage": False, "sweep": False}),
+    # every leg sweeps but one reverses 0.3 times a second: not a sweep
+    (2, (0.90, 0.90, 0.90, 0.90), (0.0, 0.3, 0.0, 0.0), {"coverage": True, "sweep": False}),
+    # lateral gaits need only the mean: (0.1 + 0.1 + 0.96 + 0.96) / 4 = 0.53
+    (3, (0.10, 0.10, 0.96, 0.96), (0.4, 0.4, 0.0, 0.0), {"coverage": False}),
+    (5, (0.56, 0.82, 0.56, 0.82), (0.3, 0.2, 0.3, 0.2), {"coverage": False}),  # mean 0.69
+    (11, (0.92, 0.92, 0.91, 0.91), (0.0, 0.0, 0.0, 0.0), {"coverage": True}),
+])
+def test_gait_quality_checks_by_hand(gait, coverage, reversals, checks):
+    command = Command.from_gait(gait)
+    assert quality_checks(command, _quality(coverage, reversals)) == checks
+    block = success_block([(command, {**_entry(angle=1.0, speed=0.1, yaw=-0.1, dist=0.1, progress=1.0),
+                                      **_quality(coverage, reversals)})])["gait_quality"]
+    assert block["passed"] == all(checks.values())
+    assert block["failed_gaits"] == ([] if all(checks.values()) else [gait])
+
+
+def test_gait_quality_skips_joint_space_policies():
+    entry = {**_entry(angle=1.0, speed=0.1), "leg_coverage": None, "leg_reversals_per_s": None}
+    assert quality_checks(Command.from_gait(1), entry) is None
+    assert success_block([(Command.from_gait(1), entry)])["gait_quality"]["passed"] is False  # nothing checked

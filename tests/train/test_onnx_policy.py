@@ -109,3 +109,21 @@ def test_backend_loader_picks_the_file_and_refuses_what_does_not_fit(smoke_polic
     (wrong / METADATA_FILE).write_text(json.dumps(meta))
     with pytest.raises(PolicyFileError, match="metadata 'control_period' is 0.05"):
         load_onnx_policy(wrong)
+
+
+def test_the_onnx_backend_runs_where_torch_is_not_installed(smoke_policy):
+    """A robot computer may have numpy and onnxruntime only: loading and running must not need torch."""
+    import subprocess
+    import sys
+
+    obs = np.linspace(-1.0, 1.0, 3 * 20).reshape(3, 20)
+    code = (
+        "import sys, json, numpy as np\n"
+        "sys.modules['torch'] = None; sys.modules['rsl_rl'] = None  # import torch -> ImportError\n"
+        "from salamander.policy_onnx import load_policy_backend\n"
+        f"p = load_policy_backend({str(smoke_policy)!r}, 'onnx')\n"
+        f"print(json.dumps(p(np.array({obs.tolist()!r})).tolist()))\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr[-2000:]
+    np.testing.assert_allclose(json.loads(r.stdout), load_policy(smoke_policy)(obs), atol=1e-5)

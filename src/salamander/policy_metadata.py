@@ -1,0 +1,87 @@
+"""What a policy directory promises, checked without torch.
+
+`policy.json` names what a deployment must agree with (joint and phase order, control period,
+action map, stack length, observation layout, network shape, action distribution). Every
+loader, the torch one (salamander.policy_io) and the ONNX one (salamander.policy_onnx), reads it
+through `read_metadata`, so all refuse the same mismatches; this module needs no torch, so a
+robot computer can run the ONNX policy with ONNX Runtime alone.
+"""
+
+import json
+import math
+from pathlib import Path
+
+import salamander.constants as C  # noqa: N812 - short alias for many constants
+from salamander.controllers import CONTROLLERS, controller_class
+
+FORMAT = "salamander-policy"
+VERSION = 1
+WEIGHTS_FILE = "policy.pt"
+METADATA_FILE = "policy.json"
+
+
+GAUSSIAN = {"class_name": "GaussianDistribution"}
+BETA = {"class_name": "BetaDistribution", "action_range": [-1.0, 1.0]}
+DISTRIBUTIONS: tuple[dict, ...] = (GAUSSIAN, BETA)
+"""The action distributions a policy file may name; files without the field are Gaussian."""
+
+
+class PolicyFileError(RuntimeError):
+    """A policy or checkpoint file that is missing, corrupt, foreign or mismatched."""
+
+
+def expected_metadata(action_space: str) -> dict:
+    """The fields a policy must carry for this build of the controller of `action_space`."""
+    controller = controller_class(action_space)
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "action_space": action_space,
+        "joint_names": list(C.JOINT_NAMES),
+        "body_parts": list(C.BODY_PARTS),
+        "control_period": C.CTRL_DT,
+        "action_scale": controller.action_scale,
+        "action_clip": controller.action_clip,
+        "stack_length": C.STACK_LENGTH,
+        "observation_layout": [list(b) for b in controller.observation_layout],
+        "tg": {"amplitude": C.TG_AMPLITUDE, "offset": C.TG_OFFSET},
+    }
+
+
+def _compare(meta: dict, expected: dict, source: Path) -> None:
+    for key, want in expected.items():
+        got = meta.get(key)
+        same = (math.isclose(got, want, rel_tol=1e-9) if isinstance(want, float)
+                and isinstance(got, int | float) else got == want)
+        if isinstance(want, dict) and isinstance(got, dict):
+            same = got.keys() == want.keys() and all(
+                math.isclose(got[k], want[k], rel_tol=1e-9) for k in want)
+        if not same:
+            raise PolicyFileError(f"{source}: metadata '{key}' is {got!r}, this controller needs {want!r}")
+
+
+def policy_directory(path: str | Path) -> Path:
+    """The policy directory of `path`: the directory itself or the one holding its policy.json."""
+    path = Path(path)
+    return path.parent if path.suffix == ".json" else path
+
+
+def read_metadata(path: str | Path) -> dict:
+    """The checked policy.json of a policy directory (or of the file itself); every loader of a
+    policy file format goes through here, so all of them refuse the same mismatches.
+    """
+    meta_path = policy_directory(path) / METADATA_FILE
+    if not meta_path.is_file():
+        raise PolicyFileError(f"{meta_path}: policy file not found")
+    try:
+        meta = json.loads(meta_path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise PolicyFileError(f"{meta_path}: not valid JSON ({err})") from None
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        raise PolicyFileError(f"{meta_path}: not a {FORMAT} metadata file")
+    if meta.get("action_space") not in CONTROLLERS:
+        raise PolicyFileError(f"{meta_path}: unknown action_space {meta.get('action_space')!r}")
+    _compare(meta, expected_metadata(meta["action_space"]), meta_path)
+    if meta.get("distribution", GAUSSIAN) not in DISTRIBUTIONS:
+        raise PolicyFileError(f"{meta_path}: unknown action distribution {meta['distribution']!r}")
+    return meta
