@@ -104,6 +104,6 @@ class PhaseController:
         self.phases.push(self.phase)
         self._coverage = phase_coverage(self.phases.values()[:, :, :NUM_LEGS].transpose(0, 2, 1))
 
-    def rest_targets(self) -> np.ndarray:
+    def start_targets(self) -> np.ndarray:
         """Joint targets of the current phases (the posture an episode starts in)."""
         return joint_targets(self.phase)

@@ -10,7 +10,7 @@ import numpy as np
 from salamander import symmetry
 from salamander.constants import CTRL_DT, NUM_JOINTS, NUM_LEGS, STACK_LENGTH, TG_AMPLITUDE
 from salamander.stacks import PoseStack
-from salamander.tg import rest_posture
+from salamander.tg import joint_targets, rest_posture
 
 
 class JointController:
@@ -36,9 +36,16 @@ class JointController:
         self.poses = PoseStack(num, stack_length)
 
     def reset(self, ids, phase, pose, command) -> None:
+        """Start episodes in the TG posture of the sampled phases, as the phase methods do.
+
+        The action that commands that posture is (TG(phase) - rest) / scale, inside [-1, 1]
+        because the action bounds are the TG's: random initial joint angles within the TG
+        bounds, so that no two episodes (and no two eval rollouts) start alike.
+        """
+        start = (joint_targets(np.asarray(phase, dtype=float)) - rest_posture()) / self.action_scale
         self.command[ids] = command
-        self.action[ids] = 0.0
-        self.prev_action[ids] = 0.0
+        self.action[ids] = np.clip(start, -self.action_clip, self.action_clip)
+        self.prev_action[ids] = self.action[ids]
         self.poses.reset(ids, pose)
 
     def set_command(self, command: np.ndarray, ids: np.ndarray | None = None) -> None:
@@ -63,8 +70,9 @@ class JointController:
     def record(self, pose: np.ndarray) -> None:
         self.poses.push(pose)
 
-    def rest_targets(self) -> np.ndarray:
-        return np.broadcast_to(rest_posture(), (self.num, NUM_JOINTS)).copy()
+    def start_targets(self) -> np.ndarray:
+        """Joint targets of the current actions (the posture an episode starts in)."""
+        return rest_posture() + self.action_scale * self.action
 
     def smoothness(self) -> np.ndarray:
         """||a_t - a_{t-1}||^2, the action-smoothing term the paper adds to this baseline."""

@@ -94,7 +94,7 @@ class SalamanderEnv(VecEnv):
         phase, gait, command = self.sampler.sample(ids)
         self.gait[ids] = gait
         self.controller.reset(ids, phase, np.zeros((len(ids), 3)), command)
-        start = self.controller.rest_targets()[ids]
+        start = self.controller.start_targets()[ids]
         self.sim.reset(ids, start, self.cfg.reset_height, self.settle_steps)
         pose = body_pose_from_girdles(self.sim.front[ids], self.sim.hind[ids])
         self.controller.reset(ids, phase, pose, command)

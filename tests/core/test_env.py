@@ -42,6 +42,24 @@ def test_phase_observation_starts_from_sampled_phase():
     np.testing.assert_allclose(obs[7:16:2], np.cos(phase), atol=1e-6)
 
 
+def test_e2e_episodes_start_in_the_tg_posture_of_their_sampled_phases():
+    """The joint-space baseline gets random starts too: the TG posture of the sampled phases,
+    held by its first action, so its episodes (and eval rollouts) differ as the phase methods' do.
+    """
+    from salamander.tg import joint_targets, rest_posture
+
+    env = SalamanderEnv(EnvConfig(num_envs=4, threads=1, action_space="joint"), seed=5)
+    phase = EpisodeSampler(4, np.random.default_rng(5)).sample(np.arange(4))[0]  # the env's draw
+    want = joint_targets(phase)
+    np.testing.assert_allclose(env.controller.start_targets(), want, atol=1e-12)
+    action = env.get_observations()["policy"].numpy()[:, 6:]  # the last action, in the observation
+    np.testing.assert_allclose(rest_posture() + np.pi / 12 * action, want, atol=1e-6)
+    assert np.all(np.abs(action) <= 1.0) and np.ptp(action, axis=0).max() > 0.5
+    joints = np.array([d.qpos[env.sim.robot.qpos_adr] for d in env.sim.data])
+    assert np.abs(joints - want).max() < 0.1  # settled in that posture
+    env.close()
+
+
 def test_sampler_traverses_every_category():
     sampler = EpisodeSampler(1, np.random.default_rng(0))
     categories = []

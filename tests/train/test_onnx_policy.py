@@ -27,15 +27,24 @@ from salamander.policy_onnx import (
 )
 from salamander_train.rollout import rollout
 
-SHIPPED_CHECKPOINT = Path(__file__).resolve().parents[2] / "policies" / "default" / "model.pt"
+CPU_PRESET = Path(__file__).resolve().parents[2] / "config" / "train" / "cpu.yaml"
 
 
 @pytest.fixture(scope="module")
 def gaussian_policy(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("gaussian") / "policy"
-    r = cli("export", "--checkpoint", str(SHIPPED_CHECKPOINT), "--out", str(out))
+    """A two-update run of the cpu preset with Gaussian actions, exported."""
+    import yaml
+
+    tmp = tmp_path_factory.mktemp("gaussian")
+    preset = yaml.safe_load(CPU_PRESET.read_text())
+    preset["network"]["distribution"] = "gaussian"
+    (tmp / "gaussian.yaml").write_text(yaml.safe_dump(preset))
+    r = cli("train", "--preset", str(tmp / "gaussian.yaml"), "--iterations", "2", "--num-envs", "4",
+            "--steps-per-env", "8", "--run-dir", str(tmp / "run"))
     assert r.returncode == 0, r.stderr[-2000:]
-    return out
+    r = cli("export", "--checkpoint", str(tmp / "run" / "model_1.pt"), "--out", str(tmp / "policy"))
+    assert r.returncode == 0, r.stderr[-2000:]
+    return tmp / "policy"
 
 
 def observations(policy) -> np.ndarray:
