@@ -12,6 +12,7 @@ import pytest
 from salamander.policy_io import METADATA_FILE, load_policy
 from salamander_train import metrics
 from salamander_train.rollout import Command, rollout
+from salamander_train.success import MAX_SWEEP_REVERSALS_PER_S, MIN_SWEEP_COVERAGE
 
 SHIPPED = Path(__file__).resolve().parents[2] / "policies" / "default"
 
@@ -29,3 +30,15 @@ def test_shipped_policy_follows_forward_backward_and_clockwise():
     assert np.all(disp[back, 0] < -0.1), f"gait 2 should move backward: dx = {disp[back, 0]}"
     yaw = metrics.net_yaw_change(rec.pose)
     assert np.all(yaw[cw] < 0.0), f"gait 5 should turn clockwise: yaw change = {yaw[cw]}"
+
+
+@pytest.mark.shipped_policy
+def test_shipped_policy_sweeps_every_leg_on_forward_and_backward():
+    """The paper's gait, not a chatter: on gaits 1-2 every leg covers >= 0.85 of its circle over
+    the last T* and reverses <= 0.2 times a second (the gait-quality bar of `eval`)."""
+    policy = load_policy(SHIPPED)
+    rec = rollout(policy, [Command.from_gait(n) for n in (1, 2)], episodes=2, duration=30.0, seed=0)
+    coverage = metrics.leg_coverage(rec.phase, round(5.0 / rec.dt))  # T* = 5 s
+    reversals = metrics.reversals_per_s(rec.omega, rec.dt)
+    assert np.all(coverage >= MIN_SWEEP_COVERAGE), f"leg coverage (LF, LH, RF, RH per rollout):\n{coverage.round(2)}"
+    assert np.all(reversals <= MAX_SWEEP_REVERSALS_PER_S), f"reversals/s:\n{reversals.round(2)}"
