@@ -54,7 +54,7 @@
     pose_timeout: 0.5
     period_tolerance: 0.01
     reset_stacks_on_command: true
-    trigger: pose             # pose: first body_pose past the period boundary; timer: 0.1 s timer
+    trigger: timer            # timer: 0.1 s timer; pose: first body_pose past the period boundary
 /**/tg_node:
   ros__parameters:
     use_sim_time: false
@@ -63,5 +63,5 @@
     ramp_time: 0.5
     initial_phase: [0.0, 0.0, 0.0, 0.0, 0.0]
     period_tolerance: 0.004
-    apply_on_arrival: true    # a new phase_velocity takes effect (and leaves as targets) on arrival
+    apply_on_arrival: false   # true: a new phase_velocity leaves as targets on arrival (docs/GRAPH.md)
     robot_config: ""

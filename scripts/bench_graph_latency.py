@@ -9,7 +9,7 @@ carrying the omega that tick applied. So a sample is: body_pose (arrival) -> pha
 with that pose's stamp -> the first phase_state applying that omega -> the joint_targets of
 the same tick (arrival). It runs the graph twice: with timers (the pose waits for the policy's
 10 Hz tick, up to a pose interval of 10 ms, and the new velocity for the next 0.02 s TG tick)
-and event-driven as configured (the boundary pose starts the period; the velocity leaves as
+as configured, and event-driven (the boundary pose starts the period; the velocity leaves as
 targets on arrival). Both are timed on the same machine in the same call.
 
     scripts/bench_graph_latency.py [--duration 60] [--policy DIR]
@@ -37,9 +37,9 @@ MODES = {
     "timers": {"policy_node": {"trigger": "timer"}, "tg_node": {"apply_on_arrival": False}},
     "events": {"policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}},
 }
-"""Timer-driven (a 0.1 s policy timer, new velocities wait for the next TG tick) and
-event-driven (the graph's configuration: the boundary pose starts the period, a new velocity
-leaves as targets at once): both run in one benchmark call, one after the other."""
+"""Timer-driven (the graph's configuration: a 0.1 s policy timer, new velocities wait for the
+next TG tick) and event-driven (the boundary pose starts the period, a new velocity leaves as
+targets at once): both run in one benchmark call, one after the other."""
 
 
 def record(duration: float, policy: str | None, mode: dict[str, dict]) -> dict[str, list]:

@@ -1,8 +1,8 @@
 """policy_node: gait command, body pose and phases in; phase velocities out every 0.1 s.
 
-A control period starts when the first body_pose at or past its boundary arrives (parameter
-`trigger: pose`, salamander.timing.ControlSchedule), so the pose does not wait for a timer;
-`trigger: timer` runs the period on a 0.1 s timer instead.
+A control period runs on a 0.1 s timer (`trigger: timer`, the default), or starts when the
+first body_pose at or past its boundary arrives (`trigger: pose`, salamander.timing.
+ControlSchedule), so that the pose does not wait for a timer.
 
 All numbers come from the core: `parse_gait_command` validates commands, `PolicyRunner` holds
 the training PhaseController (num = 1) and decides standby / stale / reset, the loaded policy
@@ -49,7 +49,7 @@ class PolicyNode(Node):
                              "stacks when the gait command changes"))
         backend = str(declare(self, "backend", "torch", "inference backend of the exported policy: "
                               "'torch' (policy.pt) or 'onnx' (policy.onnx)"))
-        trigger = str(declare(self, "trigger", "pose", "what starts a control period: 'pose' (the "
+        trigger = str(declare(self, "trigger", "timer", "what starts a control period: 'pose' (the "
                               "first body_pose at or past the period boundary, a watchdog when poses "
                               "stop) or 'timer' (a 0.1 s timer on its own phase)"))
         if trigger not in TRIGGERS:

@@ -6,8 +6,8 @@ ramp of small target steps instead of one 10 Hz jump (which excites the PD servo
 after every full control period equals the training phase, a new phase velocity is applied
 within 0.02 s of its arrival (with a 0.1 s TG it could wait a whole period), and it matches the
 50 Hz servo loop of dynamixel_node. The mode machine, limits and ramp are the core's
-PhaseGenerator; the timer runs on the node clock (sim time under use_sim_time). A new
-phase_velocity takes effect at its arrival (`apply_on_arrival`), so the joint targets it
+PhaseGenerator; the timer runs on the node clock (sim time under use_sim_time). With
+`apply_on_arrival` a new phase_velocity takes effect at its arrival, so the joint targets it
 causes leave at once instead of at the next tick.
 """
 
@@ -44,7 +44,7 @@ class TgNode(Node):
                                                   "[rad] phases at start, order LF LH RF RH S"))
         tolerance = float(declare(self, "period_tolerance", 0.004, "[s] warn when the mean TG period "
                                   "drifts from `period` by more", 0.0, 1.0))
-        self.apply_on_arrival = bool(declare(self, "apply_on_arrival", True, "a new phase_velocity "
+        self.apply_on_arrival = bool(declare(self, "apply_on_arrival", False, "a new phase_velocity "
                                              "takes effect at its arrival (a tick then, the timer "
                                              "restarted) instead of at the next timer tick"))
         robot = load_robot_config(declare(self, "robot_config", "", "robot YAML with the target margin "

@@ -27,7 +27,8 @@ def test_a_new_phase_velocity_leaves_as_targets_on_arrival(graph, ros_context):
     from salamander_msgs.msg import PhaseState, PhaseVelocity
 
     graph.start("salamander_policy", "tg_node", params_file=SIM_PARAMS, namespace=NAMESPACE,
-                params={"use_sim_time": False, "period": PERIOD, "velocity_timeout": 5.0})
+                params={"use_sim_time": False, "period": PERIOD, "velocity_timeout": 5.0,
+                        "apply_on_arrival": True})
     node = rclpy.create_node("tg_probe", namespace=NAMESPACE, context=ros_context)
     states: list[tuple[float, float, tuple, tuple]] = []  # (arrival, stamp, omega, phase)
     targets: list[float] = []
