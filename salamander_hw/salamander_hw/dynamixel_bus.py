@@ -548,12 +548,24 @@ class DynamixelBus:
 
     # fail-safe -------------------------------------------------------------------------------
 
+    def _torque_off_acknowledged(self, servo_id: int, address: int) -> bool:
+        """Torque off on one servo, retried like any request (a busy bus may drop one reply)."""
+        for _ in range(self.config.max_comm_retries + 1):
+            try:
+                result, _ = self._ph.write1ByteTxRx(self._port, servo_id, address, 0)
+            except Exception:  # the fail-safe must reach every servo
+                self._port.is_using = False
+                continue
+            if result == sdk.COMM_SUCCESS:
+                return True
+        return False
+
     def torque_off_failsafe(self) -> list[int]:
         """Try hard to turn torque off everywhere; never raises. Returns unconfirmed IDs.
 
         A broadcast write reaches every servo that still listens in one packet, then each servo
-        is asked once more with acknowledgement so the caller can report which ones may still
-        hold torque.
+        is asked once more with acknowledgement (retried as any request) so the caller can report
+        which ones may still hold torque.
         """
         unconfirmed = list(self._ids)
         try:
@@ -566,12 +578,7 @@ class DynamixelBus:
             except Exception:  # still ask each servo below
                 self._port.is_using = False
             for servo_id in self._ids:
-                try:
-                    result, _ = self._ph.write1ByteTxRx(self._port, servo_id, address, 0)
-                except Exception:  # the fail-safe must reach every servo
-                    self._port.is_using = False
-                    continue
-                if result == sdk.COMM_SUCCESS:
+                if self._torque_off_acknowledged(servo_id, address):
                     unconfirmed.remove(servo_id)
         except Exception:  # never raise from the fail-safe
             pass
