@@ -47,6 +47,9 @@ MAX_LATERAL_DRIFT_RATIO = 1.0  # gait 4: forward / sideways (it starts with gait
 MIN_TURN = 1.0  # [rad] clockwise in 20 s, gait 5
 STAND, WALK, HOLD = 0, 1, 2  # PhaseState.MODE_*
 RESTART_SKIP = 1.0  # [s] left out after a node process is restarted (its first messages can be late)
+NO_POSE = 4.0  # [s] of sim time without mocap_node
+NO_POSE_SKIP = POSE_TIMEOUT + 1.5  # the timeout, then a policy period, a TG period and DDS: at RTF 3
+# a CPU stall of a node costs 3x its length in sim time, so the hold is checked with margin
 
 
 @dataclass
@@ -147,7 +150,7 @@ def run_scenario(graph: RosGraph, client: GraphClient, wall: dict) -> Scenario:
     client.wait_sim(2.0)
     kill(procs["mocap_node"])
     t1 = client.now()
-    client.wait_sim(2.0)
+    client.wait_sim(NO_POSE)
     t["no pose"] = (t1, client.now())
     procs["mocap_node"] = start_node(graph, "salamander_mocap", "mocap_node", RTF)
     client.wait(lambda: client.rec.poses[-1][0] > t["no pose"][1], 30.0, "poses again")
@@ -261,7 +264,7 @@ def test_stop_holds_the_phases(walk):
 
 
 def test_stale_body_pose_gives_zero_velocities_then_resumes(walk):
-    s = walk.states_in("no pose", skip=POSE_TIMEOUT + 0.5)
+    s = walk.states_in("no pose", skip=NO_POSE_SKIP)
     assert len(s) and np.all(s[:, 1] == HOLD) and np.all(s[:, 7:12] == 0.0)
     log = walk.logs["policy_node"]
     assert "stale inputs (body_pose " in log
