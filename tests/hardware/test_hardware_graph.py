@@ -55,9 +55,11 @@ MIN_EXCURSION = 0.8 * TG_AMPLITUDE  # [rad] how far some joint gets from the res
 MIN_SPAN = 0.05  # [rad] range of motion of every joint while walking (hind legs ~0.12, TG max 2 A)
 # |goal - present| [rad] over all servos and samples. The TG moves a joint at most 0.41 rad/s and
 # the emulated servo lags 30 ms, so a sample right after a 20 ms goal step sees ~0.02 rad. After
-# a node was descheduled (two loaded cores), one larger step is written; the servo may be behind
-# by that step, plus the slack, but never more.
+# a node was descheduled (two loaded cores), larger steps are written, sometimes two in a row; a
+# first-order servo is then behind by at most how far its goal moved in the last five time
+# constants (e^-5 of older errors remains), plus the slack, never more.
 TRACKING_ERROR_99 = 0.04
+TRACKING_WINDOW = 0.15  # [s] five of the emulated servo's 30 ms time constants
 TRACKING_SLACK = 0.03
 WALK = 1  # PhaseState.MODE_WALK
 
@@ -253,16 +255,27 @@ def check_servos(samples: list[Sample], rest: np.ndarray) -> None:
     excursion = np.max(np.abs(present - rest), axis=0)
     span = np.ptp(present, axis=0)
     error = np.abs(goal - present)
-    step = np.abs(np.diff(goal, axis=0)).max()
+    wall = np.array([s.wall for s in samples])
+    full = wall >= wall[0] + TRACKING_WINDOW  # samples whose window holds TRACKING_WINDOW of goals
+    moved = recent_goal_motion(wall, goal, TRACKING_WINDOW)[full]
+    behind = error[full] - moved
+    worst = np.unravel_index(np.argmax(behind), behind.shape)
     print(
         f"servo span while walking [rad] {np.round(span, 3).tolist()}; |goal - present| [rad] "
         f"median {np.median(error):.4f}, 99% {np.quantile(error, 0.99):.4f}, max {error.max():.4f}; "
-        f"largest goal step {step:.4f} rad"
+        f"largest lag beyond the goal's motion in the last {TRACKING_WINDOW} s: {behind[worst]:.4f} rad "
+        f"(error {error[full][worst]:.4f}, goal moved {moved[worst]:.4f})"
     )
     assert excursion.max() > MIN_EXCURSION, "the servos stayed at the rest posture"
     assert np.all(span > MIN_SPAN), "a servo did not move with the gait"
     assert np.quantile(error, 0.99) < TRACKING_ERROR_99
-    assert error.max() < step + TRACKING_SLACK  # never behind by more than the newest goal step
+    assert behind.max() < TRACKING_SLACK  # never behind by more than its goal moved lately
+
+
+def recent_goal_motion(wall: np.ndarray, goal: np.ndarray, window: float) -> np.ndarray:
+    """Per sample and joint, max |goal(t) - goal(s)| over the samples s in [t - window, t]."""
+    start = np.searchsorted(wall, wall - window, side="left")
+    return np.array([np.abs(goal[j : i + 1] - goal[i]).max(axis=0) for i, j in enumerate(start)])
 
 
 def check_topics(recorder: Recorder, t_walk: float, samples: list[Sample]) -> None:
