@@ -4,11 +4,12 @@
 #
 #   1. train  Ours (full method), w/o Cov. (--no-coverage), w/o Aug. (--no-augmentation) and the
 #             end-to-end joint-angle baseline E2E (--e2e), one run per method and seed, with the
-#             PRESET for ITERATIONS updates (default 1,501: the cpu preset's paper-settings part,
-#             4.8 M control steps, ~1 h per run on 2 cores; its stages from update 1,501 on are the
-#             shipped policy's fine-tuning, not the method the ablations compare). A run directory
-#             that already holds checkpoints is continued with --resume (a finished run costs
-#             seconds), so the script can be re-run after an interruption.
+#             PRESET for ITERATIONS updates, the same for every method (default 301: 963,200
+#             control steps, 3.2 % of the paper's 30 M; ~15 min per run with two jobs on 2 cores).
+#             E2E takes its action-smoothing weight from E2E_TRAIN_ARGS, chosen beforehand by
+#             scripts/sweep_e2e.py at a fraction of the budget. A run directory that already holds
+#             checkpoints is continued with --resume (a finished run costs seconds), so the script
+#             can be re-run after an interruption.
 #   2. record each run's checkpoint model_<ITERATIONS-1>.pt into experiments/<method>_seed<N>/
 #             with the paper's protocols: cumulative reward 3 x 25 s per gait, deviation 10 x 100 s per gait, plus
 #             the figure rollouts (30 s per gait; the 1,4,2,3,5,6 sequence at 15 s per command) and
@@ -21,8 +22,9 @@
 # Settings (environment variables):
 #   SEEDS="0"           training seeds, space separated (each seed: 4 runs and 4 records)
 #   PRESET=cpu          training preset (cpu or paper; paper needs a GPU-sized budget)
-#   ITERATIONS=1501     updates per run, the same for every method; the record is model_<ITERATIONS-1>.pt
+#   ITERATIONS=301      updates per run, the same for every method; the record is model_<ITERATIONS-1>.pt
 #   METHODS="ours wo_cov wo_aug e2e"
+#   E2E_TRAIN_ARGS=     extra `train` words for E2E only, e.g. "--smoothness-weight 0.01" (the sweep's choice)
 #   RUNS=runs           where run directories go (runs/<preset>_<variant>_seed<N>, as `train` names them)
 #   EXPERIMENTS=experiments
 #   REPORT=docs/REPORT.md
@@ -68,7 +70,7 @@ if ! [[ "$JOBS" =~ ^[1-9][0-9]*$ ]]; then
 fi
 SEEDS="${SEEDS:-0}"
 PRESET="${PRESET:-cpu}"
-ITERATIONS="${ITERATIONS:-1501}"
+ITERATIONS="${ITERATIONS:-301}"
 METHODS="${METHODS:-ours wo_cov wo_aug e2e}"
 RUNS="${RUNS:-runs}"
 EXPERIMENTS="${EXPERIMENTS:-experiments}"
@@ -86,7 +88,7 @@ flags_for() {
     ours) echo "" ;;
     wo_cov) echo "--no-coverage" ;;
     wo_aug) echo "--no-augmentation" ;;
-    e2e) echo "--e2e" ;;
+    e2e) echo "--e2e ${E2E_TRAIN_ARGS:-}" ;;
     *) echo "unknown method $1" >&2; exit 2 ;;
   esac
 }

@@ -45,6 +45,8 @@ class EnvConfig:
             yield "episode_steps", f"must be >= 1, got {self.episode_steps}"
         if self.action_space not in CONTROLLERS:
             yield "action_space", f"must be one of {', '.join(CONTROLLERS)}, got {self.action_space!r}"
+        if not self.smoothness_weight >= 0:  # also rejects NaN
+            yield "smoothness_weight", f"must be >= 0, got {self.smoothness_weight}"
         if self.settle_time < 0 or self.reset_height <= 0:
             yield "settle_time", "settle_time must be >= 0 and reset_height > 0"
 

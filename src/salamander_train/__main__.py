@@ -23,7 +23,8 @@ def _configured(args: argparse.Namespace) -> "TrainConfig":
     from salamander_train.presets import load_preset, revalidate
 
     cfg = load_preset(args.preset)
-    env_changes = {"num_envs": args.num_envs, "threads": args.threads}
+    env_changes = {"num_envs": args.num_envs, "threads": args.threads,
+                   "smoothness_weight": args.smoothness_weight}
     env_changes = {k: v for k, v in env_changes.items() if v is not None}
     if args.no_coverage:
         env_changes["coverage_reward"] = False
@@ -71,7 +72,7 @@ SUBCOMMAND_MODULES = ("evaluate", "plots", "export", "render", "bench", "experim
 
 def build_parser() -> argparse.ArgumentParser:
     # imported here, after OMP_WAIT_POLICY is set: the module imports torch
-    from salamander_train.cli import Parser, positive, random_seed, torch_device
+    from salamander_train.cli import Parser, non_negative, positive, random_seed, torch_device
 
     p = Parser(prog="python -m salamander_train", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -90,6 +91,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--threads", type=positive(int), default=None,
                    help="override env.threads (physics threads)")
     t.add_argument("--steps-per-env", type=positive(int), default=None, help="override num_steps_per_env")
+    t.add_argument("--smoothness-weight", type=non_negative(float), default=None,
+                   help="override env.smoothness_weight (the E2E baseline's action-smoothing weight)")
     t.set_defaults(func=_train)
 
     m = sub.add_parser("model", help="print the scene file path (or --view it)")

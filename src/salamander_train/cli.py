@@ -86,6 +86,18 @@ def positive(kind: type) -> Callable[[str], int | float]:
     return parse
 
 
+def non_negative(kind: type) -> Callable[[str], int | float]:
+    """Argparse type: a finite `kind` (int or float) >= 0."""
+
+    def parse(text: str) -> int | float:
+        value = _number(kind, text)
+        if value < 0:
+            raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+        return value
+
+    return parse
+
+
 def random_seed(text: str) -> int:
     """Argparse type: a random seed, an integer in 0..2**32 - 1."""
     value = _number(int, text)

@@ -76,3 +76,24 @@ def test_stop_command_holds_phases():
     before = env.controller.phase.copy()
     env.step(torch.ones(1, 5))
     np.testing.assert_array_equal(env.controller.phase, before)
+
+
+def test_e2e_reward_pays_the_configured_smoothness_weight_per_squared_action_change():
+    """Same seed, same action, weights 0 and 2: the rewards differ by 2 ||a_t - a_{t-1}||^2,
+    a_{t-1} being the action that holds the episode's start posture."""
+    envs = [SalamanderEnv(EnvConfig(num_envs=2, threads=1, action_space="joint", smoothness_weight=w),
+                          seed=7) for w in (0.0, 2.0)]  # fmt: skip
+    start = envs[0].controller.action.copy()
+    action = np.full((2, 15), 0.25)
+    rewards = [env.step(torch.as_tensor(action, dtype=torch.float32))[1].numpy() for env in envs]
+    np.testing.assert_allclose(rewards[0] - rewards[1], 2.0 * np.sum((action - start) ** 2, axis=1),
+                               rtol=1e-5, atol=1e-6)  # fmt: skip
+    for env in envs:
+        env.close()
+
+
+def test_negative_smoothness_weight_is_refused_by_name():
+    from salamander import config
+
+    with pytest.raises(config.ConfigError, match="smoothness_weight"):
+        config.from_dict(EnvConfig, {"smoothness_weight": -0.1}, "test")

@@ -40,6 +40,7 @@ BAD_PRESETS: list[tuple[str, str, object, str]] = [
     ("ppo", "schedule", "sometimes", "ppo.schedule"),
     ("runner", "num_steps_per_env", 0, "runner.num_steps_per_env"),
     ("env", "num_envs", 0, "env.num_envs"),
+    ("env", "smoothness_weight", -0.1, "env.smoothness_weight"),
 ]
 
 
@@ -83,6 +84,8 @@ ROWS: list[tuple[list[str], str]] = [
     (["train", "--seed", "4294967296"], "argument --seed"),
     (["train", "--threads", "0"], "argument --threads: must be > 0"),
     (["train", "--steps-per-env", "0"], "argument --steps-per-env: must be > 0"),
+    (["train", "--smoothness-weight", "-0.5"], "argument --smoothness-weight: must be >= 0"),
+    (["train", "--smoothness-weight", "nan"], "argument --smoothness-weight: must be finite"),
     (["train", "--device", "banana"], "argument --device: not a torch device"),
     # train: presets, overrides, run directories
     (["train", "--preset", "banana"], "unknown preset 'banana'"),
@@ -162,3 +165,15 @@ def test_bad_input_is_one_error_line_and_writes_nothing(argv, fragment, ws, caps
     assert "Traceback" not in err and "weights_only" not in err
     assert _files(Path(ws["ws"])) == before
     assert not Path("/no").exists()
+
+
+def test_train_overrides_replace_only_the_named_preset_keys():
+    from salamander_train.__main__ import _configured, build_parser
+
+    preset = yaml.safe_load((PRESET_DIR / "cpu.yaml").read_text())
+    args = build_parser().parse_args(["train", "--e2e", "--smoothness-weight", "0.2", "--threads", "1"])
+    cfg = _configured(args)
+    assert (cfg.env.smoothness_weight, cfg.env.threads, cfg.env.action_space) == (0.2, 1, "joint")
+    assert cfg.env.num_envs == preset["env"]["num_envs"]
+    default = _configured(build_parser().parse_args(["train"]))
+    assert default.env.smoothness_weight == 0.05 and default.env.action_space == "phase"
