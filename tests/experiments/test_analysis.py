@@ -78,3 +78,43 @@ def test_wins_and_compare():
     assert wins(values, "ours") == (1, 3)  # gait 3 ties with a: not a win
     assert wins(values, "ours", lower_is_better=True) == (0, 3)
     assert compare(1.0, 2.0) == "lower than" and compare(2.0, 1.0, "wider", "narrower") == "wider"
+
+
+def test_a_difference_is_called_only_beyond_the_combined_seed_spread():
+    from salamander_train.experiments.analysis import seed_stat, separation
+
+    ours, rival = seed_stat([10.0, 12.0]), seed_stat([9.5, 10.5])  # 11 ± 1 and 10 ± 0.5
+    assert separation(ours, rival) == 0  # 1.0 apart, combined spread 1.5
+    assert separation(seed_stat([13.0, 15.0]), rival) == 1 and separation(rival, seed_stat([13.0, 15.0])) == -1
+    # two seeds each: beyond the summed spreads <=> both seeds of one above both of the other
+    assert separation(seed_stat([10.6, 12.0]), rival) == 1  # 10.6 > 10.5
+    assert separation(seed_stat([10.4, 12.0]), rival) == 0  # 10.4 < 10.5
+    assert separation(seed_stat([11.0]), rival) is None  # one seed: no spread, nothing called
+
+
+def test_verdict_rules():
+    from salamander_train.experiments.analysis import (
+        NOT_REPRODUCED,
+        ONE_SEED,
+        REPRODUCED,
+        WITHIN_SPREAD,
+        beyond,
+        count_verdict,
+        seed_stat,
+        top_verdict,
+        verdict,
+    )
+
+    assert [verdict(s) for s in (1, 0, -1, None)] == [REPRODUCED, WITHIN_SPREAD, NOT_REPRODUCED, ONE_SEED]
+    assert verdict(-1, expected=-1) == REPRODUCED
+    # "on 21 of 22": shown on 21; contradicted on more than 1; else undecided
+    assert count_verdict([REPRODUCED] * 21 + [NOT_REPRODUCED], 21) == REPRODUCED
+    assert count_verdict([REPRODUCED] * 20 + [NOT_REPRODUCED] * 2, 21) == NOT_REPRODUCED
+    assert count_verdict([REPRODUCED] * 20 + [WITHIN_SPREAD, NOT_REPRODUCED], 21) == WITHIN_SPREAD
+    assert count_verdict([ONE_SEED] * 22, 21) == ONE_SEED
+    stats = {"ours": seed_stat([10.0, 12.0]), "a": seed_stat([5.0, 5.2]), "b": seed_stat([9.5, 10.5])}
+    assert top_verdict(stats, "ours") == WITHIN_SPREAD  # above a beyond the spread, not above b
+    assert top_verdict(stats, "a") == NOT_REPRODUCED
+    assert top_verdict({k: v for k, v in stats.items() if k != "b"}, "ours") == REPRODUCED
+    assert beyond(seed_stat([0.90, 0.94]), 0.85) == 1 and beyond(seed_stat([0.8, 0.9]), 0.85) == 0
+    assert beyond(seed_stat([0.3, 0.4]), 0.5) == -1

@@ -89,14 +89,15 @@ def _reward(records, name):
 def test_reward_tables_quote_the_records(records, report):
     text = report.read_text()
     measured = {m: _reward(records, f"{m}_seed0") for m in ("wo_aug", "wo_cov", "ours")}
-    for g in GAITS:
-        cells = [f"{v[g.number]:.2f}" for m in ("wo_aug", "wo_cov", "ours")
-                 for v in (PAPER_REWARD[m], measured[m])]
+    for g in GAITS:  # one seed each: no spread ("—"), and no verdict beyond "one seed"
+        cells = [c for m in ("wo_aug", "wo_cov", "ours")
+                 for c in (f"{PAPER_REWARD[m][g.number]:.2f}", f"{measured[m][g.number]:.2f}", "—")]
         assert f"| {g.number} | {g.category} | " + " | ".join(cells) + " |" in text
+        assert text.split(f"| {g.number} | {g.category} | ")[1].splitlines()[0].endswith("| one seed |")
     for c in CATEGORIES:
         v = [measured["ours"][g.number] for g in gaits_in(c)]
         mu, var = PAPER_REWARD_CATEGORY["ours"][c]
-        row = f"| {c} | Ours | {mu:.2f} | {np.mean(v):.2f} | {var:.2f} | {np.var(v, ddof=1):.2f} |"
+        row = f"| {c} | Ours | {mu:.2f} | {np.mean(v):.2f} | — | {var:.2f} | {np.var(v, ddof=1):.2f} | — | reference |"
         assert row in text
 
 
@@ -109,7 +110,7 @@ def test_deviation_table_quotes_the_records(records, report):
         cells = []
         for m in ("e2e", "ours"):
             p, s = PAPER_DEVIATION[m][number], gaits[m][number][key]
-            cells += [f"{p[0]:.2f} ± {p[1]:.2f}", f"{s['mean']:.2f} ± {s['std']:.2f}"]
+            cells += [f"{p[0]:.2f} ± {p[1]:.2f}", f"{s['mean']:.2f} ± {s['std']:.2f}", "—"]
         assert f"| {number} | {unit} | " + " | ".join(cells) + " |" in text
     for m, label in (("e2e", "E2E"), ("ours", "Ours")):  # both deviations reward standing still
         speed = np.mean([gaits[m][n]["speed_mps"]["mean"] for n in (1, 2, 3, 4, 11, 12, 13, 14)])

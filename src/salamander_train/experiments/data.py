@@ -4,14 +4,17 @@
 live here once. A record is small enough to commit (< 2 MB with the cpu preset's network): the
 run's resolved config and session log, its training curves as CSV, the exported policy, the two
 evaluation JSONs, the equivariance measure, and float32 rollout arrays for the figures.
+Beside the records, experiments/ may hold the E2E smoothness-weight sweep (E2E_SWEEP; its schema
+is in the docstring of experiments/report.py).
 """
 
 import csv
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 FORMAT = "salamander-experiment-record"
 VERSION = 1
@@ -25,6 +28,7 @@ EVAL_REWARD = "eval_reward.json"
 EVAL_DEVIATION = "eval_deviation.json"
 EQUIVARIANCE = "equivariance.json"
 ARRAYS = "rollouts.npz"
+E2E_SWEEP = "e2e_sweep.json"
 
 METHODS: dict[str, str] = {"ours": "Ours", "wo_cov": "w/o Cov.", "wo_aug": "w/o Aug.", "e2e": "E2E"}
 """Method keys (CLI, paper_values) and the paper's labels, in the paper's order of discussion."""
@@ -84,6 +88,8 @@ class Record:
     equivariance: dict
     curves: dict[str, np.ndarray]
     arrays: dict[str, np.ndarray]
+    config: dict = field(default_factory=dict)
+    """The run's resolved config.yaml ({} where a record lacks it)."""
 
     @property
     def method(self) -> str:
@@ -120,8 +126,9 @@ def load_record(path: str | Path) -> Record:
         raise RecordError(f"{path / MANIFEST}: not a {FORMAT} manifest")
     with np.load(path / ARRAYS) as npz:
         arrays = {k: npz[k] for k in npz.files}
+    config = yaml.safe_load((path / CONFIG).read_text()) if (path / CONFIG).is_file() else {}
     return Record(path, manifest, _json(path / EVAL_REWARD), _json(path / EVAL_DEVIATION),
-                  _json(path / EQUIVARIANCE), read_curves(path / CURVES), arrays)
+                  _json(path / EQUIVARIANCE), read_curves(path / CURVES), arrays, config or {})
 
 
 def load_records(root: str | Path) -> list[Record]:
@@ -132,3 +139,23 @@ def load_records(root: str | Path) -> list[Record]:
     records = [load_record(d) for d in sorted(root.iterdir()) if (d / MANIFEST).is_file()]
     order = list(METHODS)
     return sorted(records, key=lambda r: (order.index(r.method), r.seed, r.path.name))
+
+
+SWEEP_KEYS = ("candidates", "chosen_smoothness_weight", "rule")
+CANDIDATE_KEYS = ("smoothness_weight", "gaits")
+
+
+def load_sweep(root: str | Path) -> dict | None:
+    """experiments/e2e_sweep.json, or None where no sweep was recorded; RecordError where the file
+    lacks what the report reads (named), so a broken sweep is never reported as no sweep.
+    """
+    path = Path(root) / E2E_SWEEP
+    if not path.is_file():
+        return None
+    doc = _json(path)
+    missing = [k for k in SWEEP_KEYS if k not in doc]
+    missing += [f"candidates[{i}].{k}" for i, c in enumerate(doc.get("candidates", []))
+                for k in CANDIDATE_KEYS if k not in c]
+    if missing:
+        raise RecordError(f"{path}: missing {', '.join(missing)}")
+    return doc

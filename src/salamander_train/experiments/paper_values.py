@@ -5,6 +5,8 @@ Nothing here was measured by this project. The report prints these beside our me
 labels them "paper"; every other number in the report comes from a record under experiments/.
 """
 
+import math
+
 PAPER_REWARD: dict[str, dict[int, float]] = {
     "wo_aug": {1: 9.18, 2: 13.31, 3: 7.65, 4: 6.74, 5: 7.10, 6: 12.19, 7: 5.94, 8: 9.93, 9: 14.32,
                10: 10.14, 11: 4.55, 12: 3.84, 13: 5.82, 14: 4.05, 15: 4.59, 16: 8.88, 17: 8.47,
@@ -56,12 +58,22 @@ PAPER_LEG_SPAN_OURS = "nearly full 2π"
 PAPER_LEG_SPAN_WO_COV = "less than 0.5π"
 """Fig. "cov": leg-phase oscillation range under the backward command (gait 2)."""
 
+PAPER_LEG_SPAN_OURS_RAD = 2.0 * math.pi
+PAPER_LEG_SPAN_WO_COV_MAX_RAD = 0.5 * math.pi
+"""The same two ranges as numbers [rad]: Ours nearly 2 pi, w/o Cov. below 0.5 pi."""
+
 PAPER_CURVE_WINDOW_EPISODES = 500
 """Fig. "rwd": solid lines average every 500 episodes; shading is mean +- half a std."""
 
 PAPER_TRAINING_EPISODES = 100_000
 PAPER_EPISODE_STEPS = 300
 """Table "para": training episodes and episode length (control steps)."""
+
+PAPER_PHYSICAL = ('Table "efficiency"', 'Fig. "cov"', 'Fig. "phase"')
+PAPER_SIMULATED = ('Table "e2e"', 'Fig. "traj"', 'Fig. "symm"')
+"""Where the paper measured: on the physical robot (Sec. "Ablation on Phase Coverage Reward": the
+robot runs every gait; Fig. "cov" is "experimental", Fig. "phase" "real-world"), or in simulation
+(Table "e2e" and Figs. "traj", "symm" say so)."""
 
 PAPER_REWARD_EPISODES, PAPER_REWARD_DURATION_S = 3, 25.0
 """Sec. "Ablation on Phase Coverage Reward": the physical robot runs each gait 3 times for 25 s."""

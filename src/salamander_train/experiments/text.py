@@ -8,6 +8,8 @@ never typed in. The likely causes of a difference are likewise listed from recor
 
 from collections.abc import Sequence
 
+from salamander_train.experiments import analysis
+from salamander_train.experiments.analysis import SeedStat
 from salamander_train.experiments.data import METHODS, Record
 from salamander_train.experiments.paper_values import PAPER_EPISODE_STEPS, PAPER_TRAINING_EPISODES
 
@@ -18,6 +20,53 @@ PAPER_ENV_STEPS = PAPER_TRAINING_EPISODES * PAPER_EPISODE_STEPS
 def compare(a: float, b: float, more: str = "higher than", less: str = "lower than") -> str:
     """The word for a against b."""
     return more if a > b else less if a < b else "equal to"
+
+
+SPREAD_RULE = (
+    "Seeds, spread and verdicts: a measured value is the mean over a method's training seeds of each "
+    "seed's own value (within a seed, over its rollouts as the record holds them). The spread is the "
+    "population standard deviation of those per-seed values, which with two seeds is half their "
+    "range. A difference between two methods is called (\"higher\", \"wider\") only where it exceeds "
+    "the sum of their spreads, which with two seeds each means both seeds of one method lie beyond "
+    "both seeds of the other; otherwise the text says it is within seed-to-seed spread. With one seed "
+    "the spread is unknown (\"—\") and no difference is called. Verdicts on a claim of the paper: "
+    f"*{analysis.REPRODUCED}* (it holds beyond the spread), *{analysis.NOT_REPRODUCED}* (the opposite "
+    f"holds beyond the spread), *{analysis.WITHIN_SPREAD}* (undecided at this number of seeds), "
+    f"*{analysis.ONE_SEED}* (a method with a single seed). Each section states its claim and the rule "
+    "that turns the numbers into its verdict.")
+
+
+def difference(a_label: str, a: SeedStat, b_label: str, b: SeedStat, more: str = "higher than",
+               less: str = "lower than", digits: int = 2, unit: str = "") -> str:
+    """A difference between two methods in words, called only beyond the combined seed spread."""
+    gap = a.mean - b.mean
+    sign = analysis.separation(a, b)
+    if sign is None:
+        return (f"{a_label} − {b_label} = {gap:+.{digits}f}{unit} with a single seed, not separated from "
+                "seed-to-seed variance")
+    combined = a.spread + b.spread
+    if sign == 0:
+        return (f"{a_label} − {b_label} = {gap:+.{digits}f}{unit}, within the seed-to-seed spread "
+                f"(combined {combined:.{digits}f}{unit})")
+    return (f"{a_label} {more if sign > 0 else less} {b_label} ({gap:+.{digits}f}{unit}, beyond the "
+            f"combined spread {combined:.{digits}f}{unit})")
+
+
+def verdict_counts(verdicts: Sequence[str], what: str, items: Sequence[object] | None = None) -> str:
+    """'reproduced on 5, within spread on 3 of 10 gaits', naming the items of each verdict when given."""
+    order = [analysis.REPRODUCED, analysis.WITHIN_SPREAD, analysis.NOT_REPRODUCED, analysis.ONE_SEED]
+    kinds = order + sorted({v for v in verdicts if v not in order})
+    parts = []
+    for kind in (k for k in kinds if k in verdicts):
+        named = ("" if items is None else
+                 " (" + ", ".join(str(i) for i, v in zip(items, verdicts, strict=True) if v == kind) + ")")
+        parts.append(f"{kind} on {verdicts.count(kind)}{named}")
+    return ", ".join(parts) + f" of {len(verdicts)} {what}"
+
+
+def bold(verdict: str) -> str:
+    """A section's verdict as the report prints it."""
+    return f"**{verdict}**"
 
 
 def wins(values: dict[str, dict[int, float]], target: str, lower_is_better: bool = False) -> tuple[int, int]:
@@ -55,18 +104,26 @@ def protocol_notes(records: Sequence[Record], episodes_key: str, duration_key: s
     return notes
 
 
+def _names(records: Sequence[Record]) -> str:
+    return ", ".join(f"`{r.path.name}`" for r in records)
+
+
 def budget_notes(records: Sequence[Record]) -> list[str]:
-    """Training budget and preset of each record against the paper's."""
-    notes = []
+    """Training budget and preset of the records against the paper's, one note per distinct budget."""
+    budgets: dict[tuple, list[Record]] = {}
     for r in records:
         run, tr = r.manifest["run"], r.manifest["training"]
-        share = 100.0 * run["env_steps"] / PAPER_ENV_STEPS
-        notes.append(f"`{r.path.name}` ({METHODS[r.method]}) trained {run['env_steps']:,} env steps "
-                     f"({share:.1f} % of the paper's {PAPER_ENV_STEPS:,}) with the `{tr['preset']}` preset"
-                     + (f" and the network {tr['hidden_dims']}" if tr["preset"] != "paper" else "") + ".")
-        if not run["run_finished_at_checkpoint"]:
-            notes.append(f"`{r.path.name}`: no finished training session ends at {run['checkpoint']} "
-                         "(the run was still training, or was stopped, when it was recorded).")
+        budgets.setdefault((run["env_steps"], tr["preset"], tuple(tr["hidden_dims"])), []).append(r)
+    notes = []
+    for (steps, preset, hidden), rs in budgets.items():
+        share = 100.0 * steps / PAPER_ENV_STEPS
+        notes.append(f"{_names(rs)} trained {steps:,} env steps ({share:.1f} % of the paper's "
+                     f"{PAPER_ENV_STEPS:,}) with the `{preset}` preset"
+                     + (f" and the network {list(hidden)}" if preset != "paper" else "") + ".")
+    unfinished = [r for r in records if not r.manifest["run"]["run_finished_at_checkpoint"]]
+    if unfinished:
+        notes.append(f"{_names(unfinished)}: no finished training session ends at the recorded checkpoint "
+                     "(the run was still training, or was stopped, when it was recorded).")
     return notes
 
 
