@@ -7,10 +7,14 @@ policy_node stamps each phase_velocity with the stamp of the body_pose it was co
 and tg_node publishes phase_state and joint_targets with one stamp per tick, the phase_state
 carrying the omega that tick applied. So a sample is: body_pose (arrival) -> phase_velocity
 with that pose's stamp -> the first phase_state applying that omega -> the joint_targets of
-the same tick (arrival). It runs the graph twice: with timers (the pose waits for the policy's
-10 Hz tick, up to a pose interval of 10 ms, and the new velocity for the next 0.02 s TG tick)
-as configured, and event-driven (the boundary pose starts the period; the velocity leaves as
-targets on arrival). Both are timed on the same machine in the same call.
+the same tick (arrival). It runs the graph three times: with timers (the pose waits for the
+policy's 10 Hz tick, up to a pose interval of 10 ms, and the new velocity for the next 0.02 s TG
+tick) as configured, event-driven (the boundary pose starts the period; the velocity leaves as
+targets on arrival), event-driven with `executor: events` in policy_node and tg_node, and
+event-driven with those two nodes at SCHED_FIFO priority 50. All are timed on the same machine
+in the same call. The arrival times are this process's: with `--realtime-priority P` it runs
+its own threads at SCHED_FIFO P (above the chain's 50 for P > 50) in every mode, so that the
+instrument is not what waits for a core.
 
     scripts/bench_graph_latency.py [--duration 60] [--policy DIR]
 """
@@ -36,10 +40,16 @@ def stamp_key(stamp) -> int:
 MODES = {
     "timers": {"policy_node": {"trigger": "timer"}, "tg_node": {"apply_on_arrival": False}},
     "events": {"policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}},
+    "events_executor": {"policy_node": {"trigger": "pose", "executor": "events"},
+                        "tg_node": {"apply_on_arrival": True, "executor": "events"}},
+    "events_realtime": {"policy_node": {"trigger": "pose", "realtime_priority": 50},
+                        "tg_node": {"apply_on_arrival": True, "realtime_priority": 50}},
 }
 """Timer-driven (the graph's configuration: a 0.1 s policy timer, new velocities wait for the
-next TG tick) and event-driven (the boundary pose starts the period, a new velocity leaves as
-targets at once): both run in one benchmark call, one after the other."""
+next TG tick), event-driven (the boundary pose starts the period, a new velocity leaves as
+targets at once), and event-driven with rclpy's EventsExecutor in the two chain nodes: all
+run in one benchmark call, one after the other; last, event-driven with the two chain nodes at
+SCHED_FIFO priority 50 (`realtime_priority`), as a robot computer would run its control loop."""
 
 
 def record(duration: float, policy: str | None, mode: dict[str, dict]) -> dict[str, list]:
@@ -121,11 +131,21 @@ def main() -> int:
     parser.add_argument("--duration", type=float, default=60.0, help="wall seconds of walking")
     parser.add_argument("--policy", default=None, help="policy directory (default: policies/default)")
     parser.add_argument("--domain-id", type=int, default=143, help="ROS_DOMAIN_ID of the benchmark")
+    parser.add_argument("--realtime-priority", type=int, default=0,
+                        help="SCHED_FIFO priority of this process in every mode (0: none)")
+    parser.add_argument("--modes", default=",".join(MODES), help=f"comma-separated, of {','.join(MODES)}")
     args = parser.parse_args()
+    modes = args.modes.split(",")
+    if unknown := sorted(set(modes) - set(MODES)):
+        parser.error(f"unknown modes {unknown}; known: {', '.join(MODES)}")
+    if args.realtime_priority:
+        for tid in os.listdir("/proc/self/task"):  # later threads (DDS, executor) inherit it
+            os.sched_setscheduler(int(tid), os.SCHED_FIFO, os.sched_param(args.realtime_priority))
     os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)  # away from a lab graph on the default domain
     ensure_ros_environment()
-    summary = {"nproc": os.cpu_count()}
-    for name, mode in MODES.items():
+    summary = {"nproc": os.cpu_count(), "bench_realtime_priority": args.realtime_priority}
+    for name in modes:
+        mode = MODES[name]
         rows = link(record(args.duration, args.policy, mode))
         if len(rows) == 0:
             print(f"bench_graph_latency: no linked samples ({name})", file=sys.stderr)

@@ -17,7 +17,7 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import pytest
@@ -221,12 +221,13 @@ class RosGraph:
         self.processes.append(proc)
         return proc
 
-    def start(self, package: str, executable: str, **ros_kwargs: object) -> Process:
-        """Start install/<package>/lib/<package>/<executable>; kwargs as for `ros_args`."""
+    def start(self, package: str, executable: str, prefix: Sequence[str] = (), **ros_kwargs: object) -> Process:
+        """Start install/<package>/lib/<package>/<executable>, under the `prefix` command if
+        given (as a launch file's `prefix`); kwargs as for `ros_args`."""
         exe = INSTALL / package / "lib" / package / executable
         if not exe.exists():
             raise FileNotFoundError(f"{exe} missing: run scripts/setup.sh")
-        return self._start(executable, [str(exe), *ros_args(**ros_kwargs)])  # type: ignore[arg-type]
+        return self._start(executable, [*prefix, str(exe), *ros_args(**ros_kwargs)])  # type: ignore[arg-type]
 
     def start_python(self, name: str, code: str, *args: str) -> Process:
         """Run a Python snippet with the workspace environment (small helper nodes in tests)."""

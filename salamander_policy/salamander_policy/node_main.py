@@ -20,6 +20,8 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
+from salamander_policy.dispatch import SPIN_TIMEOUT, apply_realtime_priority, make_executor
+
 N = TypeVar("N", bound=Node)
 
 
@@ -51,10 +53,20 @@ def run_node(
         raise
     code = 0
     try:
-        if start is not None and not start(node):
+        executor = make_executor(node)
+    except ValueError as err:
+        rclpy.logging.get_logger(name).fatal(f"refusing to start: {err}")
+        executor, code = None, 1
+    try:
+        if executor is None:
+            pass
+        elif start is not None and not start(node):
             code = 1
         else:
-            rclpy.spin(node)
+            executor.add_node(node)
+            apply_realtime_priority(node)
+            while rclpy.ok(context=node.context):  # EventsExecutor.spin() misses a SIGTERM shutdown
+                executor.spin_once(timeout_sec=SPIN_TIMEOUT)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception:
