@@ -70,9 +70,18 @@ def in_start_frame(poses: np.ndarray) -> np.ndarray:
     return np.stack([c * dx + s * dy, -s * dx + c * dy, dyaw], axis=1)
 
 
-def test_graph_trajectory_matches_the_training_env(graph, ros_context):
+CHAINS = {
+    "timers": None,  # config/sim.yaml as it is
+    "events": {"policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}},
+}
+"""The control chain driven by its timers (the default) and by events (docs/INTERFACES.md,
+"Timing of the control chain"): both must walk the training env's path."""
+
+
+@pytest.mark.parametrize("chain", list(CHAINS))
+def test_graph_trajectory_matches_the_training_env(graph, ros_context, chain):
     policy_dir = require_policy()
-    start_sim_graph(graph, rtf=1.0)
+    start_sim_graph(graph, rtf=1.0, overrides=CHAINS[chain])
     client = GraphClient(ros_context)
     try:
         client.wait_ready()
@@ -100,7 +109,7 @@ def test_graph_trajectory_matches_the_training_env(graph, ros_context):
     graph_phase_1s = np.array([np.interp(times[k1], states[:, 0], np.unwrap(states[:, 2 + j]))
                                for j in range(5)])
     phase_error = np.abs(np.angle(np.exp(1j * (graph_phase_1s - env_phases[k1]))))
-    print(f"parity over {DURATION} s: env moved ({e[-1, 0]:.3f}, {e[-1, 1]:.3f}) m, yaw {e[-1, 2]:.3f}; "
+    print(f"parity ({chain}) over {DURATION} s: env moved ({e[-1, 0]:.3f}, {e[-1, 1]:.3f}) m, yaw {e[-1, 2]:.3f}; "
           f"graph ({g[-1, 0]:.3f}, {g[-1, 1]:.3f}) m, yaw {g[-1, 2]:.3f}; max position error "
           f"{position_error.max():.3f} m ({(position_error / np.maximum(path, 1e-9))[10:].max():.3f} "
           f"of the path after 1 s), final {position_error[-1]:.3f} m; max yaw error "
