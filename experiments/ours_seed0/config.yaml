@@ -1,7 +1,8 @@
+preset: cpu
 train:
   env:
     num_envs: 64
-    threads: 2
+    threads: 1
     episode_steps: 300
     action_space: phase
     coverage_reward: true
@@ -27,7 +28,9 @@ train:
     - 128
     - 64
     activation: elu
+    distribution: beta
     init_std: 1.0
+    std_max: null
   ppo:
     num_learning_epochs: 5
     num_mini_batches: 4
@@ -38,24 +41,22 @@ train:
     entropy_coef: 0.01
     learning_rate: 0.001
     max_grad_norm: 1.0
-    schedule: adaptive
+    schedule: fixed
     desired_kl: 0.01
   runner:
     num_steps_per_env: 50
-    max_iterations: 2500
+    max_iterations: 2301
     save_interval: 50
   augmentation: true
   notes:
-    batch: '64 envs x 50 steps = 3,200 transitions per update instead of 42,000: a
-      42,000 update with 20 epochs takes minutes on 2 cores; many small updates learn
-      faster per wall-clock second'
+    batch: '64 envs x 50 steps = 3,200 transitions per update instead of 42,000: an
+      update of 42,000 transitions with 20 epochs takes minutes on 2 cores, and many
+      small updates learn faster per wall-clock second'
     network: '[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update
       cost'
-    epochs: 5 epochs instead of 20, matching the smaller batch (rsl-rl's default)
-    learning_rate: 'adaptive (KL-targeted, desired_kl 0.01) from 1e-3 instead of fixed
-      1e-3: a fixed 1e-3 on 16x smaller batches is unstable'
-    iterations: max_iterations sized to the 2 h wall-clock budget instead of 100,000
-      episodes
+    epochs: 5 epochs instead of 20, matching the 13x smaller batch (rsl-rl's default)
+    iterations: '2,301 updates (7.4 M control steps) instead of 100,000 episodes (30
+      M steps): what two CPU cores give in about 1.5 h'
 robot:
   scene: scene.xml
   timestep: 0.005
