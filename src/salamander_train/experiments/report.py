@@ -370,7 +370,8 @@ def _sweep_text(sweep: dict, groups: Groups, used: set[float]) -> list[str]:
             f"seed {sweep.get('seed', '?')}, and evaluated gaits {', '.join(map(str, ev.get('gaits', [])))} "
             f"over {ev.get('episodes', '?')} × {ev.get('duration_s', '?')} s. \"moves\" is the main runs' "
             "rule above, applied to the candidate's gaits. Rule of the choice, as recorded: "
-            f"{sweep['rule'].rstrip('.')}.", f"Chosen smoothness weight: {sweep['chosen_smoothness_weight']:g}."]
+            f"{sweep['rule'].rstrip('.')}.",
+            f"Chosen smoothness weight: {sweep['chosen_smoothness_weight']:g}."]
     stale = [f"{c['smoothness_weight']:g}" for c in sweep["candidates"]
              if "moves" in c and bool(c["moves"]) != _candidate_moves(c)]
     if stale:
