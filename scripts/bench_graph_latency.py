@@ -138,11 +138,12 @@ def main() -> int:
     modes = args.modes.split(",")
     if unknown := sorted(set(modes) - set(MODES)):
         parser.error(f"unknown modes {unknown}; known: {', '.join(MODES)}")
-    if args.realtime_priority:
-        for tid in os.listdir("/proc/self/task"):  # later threads (DDS, executor) inherit it
-            os.sched_setscheduler(int(tid), os.SCHED_FIFO, os.sched_param(args.realtime_priority))
     os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)  # away from a lab graph on the default domain
     ensure_ros_environment()
+    if args.realtime_priority:
+        from salamander_policy.dispatch import set_fifo_priority
+
+        set_fifo_priority(args.realtime_priority)  # before rclpy starts its threads: they inherit it
     summary = {"nproc": os.cpu_count(), "bench_realtime_priority": args.realtime_priority}
     for name in modes:
         mode = MODES[name]

@@ -53,16 +53,24 @@ def apply_realtime_priority(node: Node) -> int:
     if priority == 0:
         return 0
     try:
-        threads = [int(tid) for tid in os.listdir("/proc/self/task")]
-        for tid in threads:
-            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+        threads = set_fifo_priority(priority)
     except (OSError, AttributeError) as err:  # AttributeError: no SCHED_FIFO on this platform
         _default_scheduler()
         node.get_logger().warning(f"realtime_priority {priority} refused ({err}): running on the "
                                   "default scheduler; grant CAP_SYS_NICE or an rtprio limit to use it")
         return 0
-    node.get_logger().info(f"SCHED_FIFO priority {priority} on {len(threads)} threads")
+    node.get_logger().info(f"SCHED_FIFO priority {priority} on {threads} threads")
     return priority
+
+
+def set_fifo_priority(priority: int) -> int:
+    """SCHED_FIFO at `priority` for every thread of this process (threads started later inherit
+    it from theirs); returns how many were set. OSError where the system refuses it.
+    """
+    threads = [int(tid) for tid in os.listdir("/proc/self/task")]
+    for tid in threads:
+        os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+    return len(threads)
 
 
 def _default_scheduler() -> None:
