@@ -95,13 +95,13 @@ class PolicyNode(Node):
     def on_pose(self, msg: PoseStamped) -> None:
         q, p = msg.pose.orientation, msg.pose.position
         pose = np.array([p.x, p.y, yaw_from_quaternion(q.x, q.y, q.z, q.w)])
-        reason = self.runner.on_pose(pose, self.now())
+        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        reason = self.runner.on_pose(pose, self.now(), measured_at=stamp)
         if reason is not None:
             self.get_logger().warning(f"body_pose rejected: {reason} ({self.runner.pose_guard.rejected} "
                                       "rejected so far)", throttle_duration_sec=1.0)
             return
         self.pose_stamp = msg.header.stamp
-        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         if self.schedule is not None and self.schedule.on_input(stamp, self.now()):
             self.on_period()
 

@@ -59,15 +59,18 @@ class PolicyRunner:
         self.command = command
         self.controller.set_command(command[None])
 
-    def on_pose(self, pose: np.ndarray, now: float) -> str | None:
+    def on_pose(self, pose: np.ndarray, now: float, measured_at: float | None = None) -> str | None:
         """Planar body pose (x, y, yaw) received at `now`; returns why it was rejected, or None.
 
         A non-finite pose or one farther from the last accepted pose than the robot can move
         (salamander.pose_guard) is dropped: the last good pose ages, and once it is older than
         the timeout `tick` treats the inputs as stale, exactly as when no pose comes at all.
+        `measured_at` (the message stamp) times the motion bound when given: receive times
+        carry the transport's jitter, and two poses delivered in one burst after a stall would
+        look like a walk in no time at all. Freshness is always judged by `now`.
         """
         pose = np.asarray(pose, dtype=float)
-        reason = self.pose_guard.check(pose, now)
+        reason = self.pose_guard.check(pose, now if measured_at is None else measured_at)
         if reason is None:
             self._pose = (pose, now)
         return reason

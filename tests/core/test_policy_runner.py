@@ -134,6 +134,20 @@ def test_a_rejected_pose_never_reaches_the_stacks():
     np.testing.assert_allclose(p.observations[-1][0][3:6], 0)  # still the pose of t = 0.1
 
 
+def test_the_motion_bound_is_timed_by_the_measurement_stamp_not_the_arrival():
+    """A walk of 0.05 m per 0.1 s delivered in one burst after a stall: plausible by its stamps.
+
+    Judged by arrival (all at t = 1.0) each 0.05 m step exceeds the 0.03 m slack; judged by the
+    stamps it is 0.5 m/s, well under the 2 m/s bound.
+    """
+    burst = [((0.05 * k, 0.0, 0.0), 0.5 + 0.1 * k) for k in range(5)]
+    stamped = PolicyRunner(Recorder([0.0] * 5), pose_timeout=0.5)
+    assert [stamped.on_pose(np.array(pose), 1.0, measured_at=t) for pose, t in burst] == [None] * 5
+    by_arrival = PolicyRunner(Recorder([0.0] * 5), pose_timeout=0.5)
+    reasons = [by_arrival.on_pose(np.array(pose), 1.0) for pose, _ in burst]
+    assert reasons[0] is None and all("jumped" in r for r in reasons[1:])
+
+
 def test_clock_jump_back_also_resets_the_pose_reference():
     r = PolicyRunner(Recorder([0.0] * 5), pose_timeout=0.5)
     r.set_command(np.array([1.0, 0.0, 0.0]))

@@ -160,6 +160,7 @@ def test_each_rejection_is_counted_and_logged_with_its_cause(run):
     nan = rejected_counts(run.log, "not finite")
     jump = rejected_counts(run.log, r"jumped \d+\.\d+ m in \d+\.\d+ s \(at most 2\.0 m/s")
     print(f"poses sent {run.sent}; rejection counts logged: NaN {nan}, jump {jump}; windows [wall s] {run.wall}")
+    print("\n".join(line for line in run.log.splitlines() if "rejected" in line))
     assert nan and jump, run.log
     assert nan == sorted(nan) and jump == sorted(jump)  # one counter, growing
     assert max(nan) < min(jump)  # the NaN window came first
