@@ -16,7 +16,13 @@ in the same call. The arrival times are this process's: with `--realtime-priorit
 its own threads at SCHED_FIFO P (above the chain's 50 for P > 50) in every mode, so that the
 instrument is not what waits for a core.
 
-    scripts/bench_graph_latency.py [--duration 60] [--policy DIR]
+With `--awake-cores`, one SCHED_IDLE busy loop per core runs during the whole call: it takes
+only time no other thread wants, so a core never idles and a woken node starts at once, as with
+C-states disabled (`idle=poll`, `cpupower idle-set -D 0`), the usual setting of a robot computer
+that runs a control loop. On a virtual machine, where that setting is the host's, this is how
+to see the chain's own latency apart from the cost of waking an idle virtual CPU.
+
+    scripts/bench_graph_latency.py [--duration 60] [--policy DIR] [--awake-cores]
 """
 
 import argparse
@@ -31,6 +37,16 @@ import numpy as np
 from run_graph import ensure_ros_environment, start_graph, stop
 
 NAMESPACE = "/salamander_bench"
+
+
+SPIN_IDLE = ("import os\n"
+             "os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))\n"
+             "while True:\n    pass\n")
+
+
+def keep_cores_awake(count: int) -> list[subprocess.Popen]:
+    """`count` busy loops at SCHED_IDLE (below every nice level), to be killed by the caller."""
+    return [subprocess.Popen([sys.executable, "-c", SPIN_IDLE]) for _ in range(count)]
 
 
 def stamp_key(stamp) -> int:
@@ -133,6 +149,8 @@ def main() -> int:
     parser.add_argument("--domain-id", type=int, default=143, help="ROS_DOMAIN_ID of the benchmark")
     parser.add_argument("--realtime-priority", type=int, default=0,
                         help="SCHED_FIFO priority of this process in every mode (0: none)")
+    parser.add_argument("--awake-cores", action="store_true",
+                        help="one SCHED_IDLE busy loop per core during the call (no idle-core wake-ups)")
     parser.add_argument("--modes", default=",".join(MODES), help=f"comma-separated, of {','.join(MODES)}")
     args = parser.parse_args()
     modes = args.modes.split(",")
@@ -144,20 +162,27 @@ def main() -> int:
         from salamander_policy.dispatch import set_fifo_priority
 
         set_fifo_priority(args.realtime_priority)  # before rclpy starts its threads: they inherit it
-    summary = {"nproc": os.cpu_count(), "bench_realtime_priority": args.realtime_priority}
-    for name in modes:
-        mode = MODES[name]
-        rows = link(record(args.duration, args.policy, mode))
-        if len(rows) == 0:
-            print(f"bench_graph_latency: no linked samples ({name})", file=sys.stderr)
-            return 1
-        summary[name] = summarize(rows)
-        summary[name]["load_avg_1min"] = round(os.getloadavg()[0], 2)
-        print(f"{name}: {len(rows)} samples")
-        for key, figures in summary[name].items():
-            if isinstance(figures, dict):
-                print(f"  {key:38s} median {figures['median']:7.2f}  p99 {figures['p99']:7.2f}  "
-                      f"max {figures['max']:7.2f}")
+    summary = {"nproc": os.cpu_count(), "bench_realtime_priority": args.realtime_priority,
+               "awake_cores": args.awake_cores}
+    spinners = keep_cores_awake(os.cpu_count() or 1) if args.awake_cores else []
+    try:
+        for name in modes:
+            mode = MODES[name]
+            rows = link(record(args.duration, args.policy, mode))
+            if len(rows) == 0:
+                print(f"bench_graph_latency: no linked samples ({name})", file=sys.stderr)
+                return 1
+            summary[name] = summarize(rows)
+            summary[name]["load_avg_1min"] = round(os.getloadavg()[0], 2)
+            print(f"{name}: {len(rows)} samples")
+            for key, figures in summary[name].items():
+                if isinstance(figures, dict):
+                    print(f"  {key:38s} median {figures['median']:7.2f}  p99 {figures['p99']:7.2f}  "
+                          f"max {figures['max']:7.2f}")
+    finally:
+        for spinner in spinners:
+            spinner.kill()
+            spinner.wait()
     print(json.dumps(summary))
     return 0
 
