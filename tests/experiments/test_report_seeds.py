@@ -296,6 +296,13 @@ def test_standing_e2e_is_not_a_result_and_points_at_the_sweep(two_seeds, tmp_pat
     assert text.split("| 1 | angle [°] |")[1].splitlines()[0].endswith("| E2E stands |")
 
 
+def test_sweep_planned_for_another_budget_says_so(tmp_path):
+    sweep = json.loads(json.dumps(SWEEP)) | {"budget_iterations": ITERATIONS // 2}
+    root = build(tmp_path / "exp", sweep=sweep)
+    section = _section(write_report(root, tmp_path / "docs" / "REPORT.md").read_text(), "9.")
+    assert f"(planned for main runs of {ITERATIONS // 2}; the main runs here: {ITERATIONS})" in section
+
+
 def test_no_sweep_file(tmp_path):
     root = build(tmp_path / "exp", sweep=None)
     text = write_report(root, tmp_path / "docs" / "REPORT.md").read_text()

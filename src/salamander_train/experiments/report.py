@@ -365,8 +365,13 @@ SWEEP_HEAD = ["smoothness weight", "action scale [rad]", "checkpoint", "env step
 
 def _sweep_text(sweep: dict, groups: Groups, used: set[float]) -> list[str]:
     ev = sweep.get("eval", {})
+    planned = sweep.get("budget_iterations", "?")
+    main = sorted({r.manifest["run"]["iterations"] for r in groups.get("e2e", [])})
+    runs = ", ".join(map(str, main)) or "?"
+    budget = (f"the main runs: {runs}" if [planned] == main or not main
+              else f"planned for main runs of {planned}; the main runs here: {runs}")
     text = [f"The sweep trained E2E with each candidate weight for {sweep.get('iterations', '?')} updates "
-            f"(the main runs: {sweep.get('budget_iterations', '?')}), preset `{sweep.get('preset', '?')}`, "
+            f"({budget}), preset `{sweep.get('preset', '?')}`, "
             f"seed {sweep.get('seed', '?')}, and evaluated gaits {', '.join(map(str, ev.get('gaits', [])))} "
             f"over {ev.get('episodes', '?')} × {ev.get('duration_s', '?')} s. \"moves\" is the main runs' "
             "rule above, applied to the candidate's gaits. Rule of the choice, as recorded: "
