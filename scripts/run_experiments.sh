@@ -4,8 +4,8 @@
 #
 #   1. train  Ours (full method), w/o Cov. (--no-coverage), w/o Aug. (--no-augmentation) and the
 #             end-to-end joint-angle baseline E2E (--e2e), one run per method and seed, with the
-#             PRESET for ITERATIONS updates, the same for every method (default 301: 963,200
-#             control steps, 3.2 % of the paper's 30 M; ~15 min per run with two jobs on 2 cores).
+#             PRESET for ITERATIONS updates, the same for every method (default 601: 1,923,200
+#             control steps, 6.4 % of the paper's 30 M; ~30 min per run with two jobs on 2 cores).
 #             E2E takes its action-smoothing weight from E2E_TRAIN_ARGS, chosen beforehand by
 #             scripts/sweep_e2e.py at a fraction of the budget. A run directory that already holds
 #             checkpoints is continued with --resume (a finished run costs seconds), so the script
@@ -22,7 +22,7 @@
 # Settings (environment variables):
 #   SEEDS="0"           training seeds, space separated (each seed: 4 runs and 4 records)
 #   PRESET=cpu          training preset (cpu or paper; paper needs a GPU-sized budget)
-#   ITERATIONS=301      updates per run, the same for every method; the record is model_<ITERATIONS-1>.pt
+#   ITERATIONS=601      updates per run, the same for every method; the record is model_<ITERATIONS-1>.pt
 #   METHODS="ours wo_cov wo_aug e2e"
 #   E2E_TRAIN_ARGS=     extra `train` words for E2E only, e.g. "--smoothness-weight 0.01" (the sweep's choice)
 #   RUNS=runs           where run directories go (runs/<preset>_<variant>_seed<N>, as `train` names them)
@@ -70,7 +70,7 @@ if ! [[ "$JOBS" =~ ^[1-9][0-9]*$ ]]; then
 fi
 SEEDS="${SEEDS:-0}"
 PRESET="${PRESET:-cpu}"
-ITERATIONS="${ITERATIONS:-301}"
+ITERATIONS="${ITERATIONS:-601}"
 METHODS="${METHODS:-ours wo_cov wo_aug e2e}"
 RUNS="${RUNS:-runs}"
 EXPERIMENTS="${EXPERIMENTS:-experiments}"
