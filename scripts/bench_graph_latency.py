@@ -58,14 +58,18 @@ MODES = {
     "events": {"policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}},
     "events_executor": {"policy_node": {"trigger": "pose", "executor": "events"},
                         "tg_node": {"apply_on_arrival": True, "executor": "events"}},
+    "events_onnx": {"policy_node": {"trigger": "pose", "backend": "onnx"},
+                    "tg_node": {"apply_on_arrival": True}},
     "events_realtime": {"policy_node": {"trigger": "pose", "realtime_priority": 50},
                         "tg_node": {"apply_on_arrival": True, "realtime_priority": 50}},
 }
 """Timer-driven (the graph's configuration: a 0.1 s policy timer, new velocities wait for the
 next TG tick), event-driven (the boundary pose starts the period, a new velocity leaves as
 targets at once), and event-driven with rclpy's EventsExecutor in the two chain nodes: all
-run in one benchmark call, one after the other; last, event-driven with the two chain nodes at
-SCHED_FIFO priority 50 (`realtime_priority`), as a robot computer would run its control loop."""
+run in one benchmark call, one after the other; event-driven with the policy on ONNX Runtime
+(`backend: onnx`, about half the torch policy's 0.3 ms per tick); last, event-driven with the
+two chain nodes at SCHED_FIFO priority 50 (`realtime_priority`), as a robot computer would run
+its control loop."""
 
 
 def record(duration: float, policy: str | None, mode: dict[str, dict]) -> dict[str, list]:
