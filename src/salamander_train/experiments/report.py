@@ -367,9 +367,8 @@ def _sweep_text(sweep: dict, groups: Groups, used: set[float]) -> list[str]:
     ev = sweep.get("eval", {})
     planned = sweep.get("budget_iterations", "?")
     main = sorted({r.manifest["run"]["iterations"] for r in groups.get("e2e", [])})
-    runs = ", ".join(map(str, main)) or "?"
-    budget = (f"the main runs: {runs}" if [planned] == main or not main
-              else f"planned for main runs of {planned}; the main runs here: {runs}")
+    budget = (f"the main runs: {planned}" if not main or main == [planned]
+              else f"planned for main runs of {planned}; the main runs here: {', '.join(map(str, main))}")
     text = [f"The sweep trained E2E with each candidate weight for {sweep.get('iterations', '?')} updates "
             f"({budget}), preset `{sweep.get('preset', '?')}`, "
             f"seed {sweep.get('seed', '?')}, and evaluated gaits {', '.join(map(str, ev.get('gaits', [])))} "
