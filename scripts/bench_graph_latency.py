@@ -22,7 +22,12 @@ C-states disabled (`idle=poll`, `cpupower idle-set -D 0`), the usual setting of 
 that runs a control loop. On a virtual machine, where that setting is the host's, this is how
 to see the chain's own latency apart from the cost of waking an idle virtual CPU.
 
-    scripts/bench_graph_latency.py [--duration 60] [--policy DIR] [--awake-cores]
+The p99 of one run moves by a millisecond or more between identical runs on a shared machine.
+With `--repeat K` the modes run K times, interleaved (A B C A B C ...) so that a slow spell of the
+machine touches every mode alike; the summary gives each run's figures and, per mode, the median
+of the runs' medians and the largest and median of their p99s.
+
+    scripts/bench_graph_latency.py [--duration 60] [--repeat 1] [--policy DIR] [--awake-cores]
 """
 
 import argparse
@@ -146,6 +151,39 @@ def summarize(rows: np.ndarray) -> dict:
     return summary
 
 
+def across_runs(runs: list[dict]) -> dict:
+    """The spread of `summarize` results of repeated runs of one mode: total latency only [ms]."""
+    medians = [run["total_ms"]["median"] for run in runs]
+    p99s = [run["total_ms"]["p99"] for run in runs]
+    return {"runs": len(runs), "median_of_medians": round(float(np.median(medians)), 2),
+            "median_of_p99": round(float(np.median(p99s)), 2), "max_p99": round(max(p99s), 2),
+            "min_p99": round(min(p99s), 2)}
+
+
+def run_modes(modes: list[str], repeat: int, duration: float,
+              policy: str | None) -> dict[str, list[dict]] | None:
+    """`summarize` of each run, per mode, the modes interleaved `repeat` times; None when a run
+    linked no sample (said on stderr).
+    """
+    runs: dict[str, list[dict]] = {name: [] for name in modes}
+    for k in range(repeat):
+        for name in modes:
+            rows = link(record(duration, policy, MODES[name]))
+            if len(rows) == 0:
+                print(f"bench_graph_latency: no linked samples ({name})", file=sys.stderr)
+                return None
+            run = summarize(rows)
+            run["load_avg_1min"] = round(os.getloadavg()[0], 2)
+            runs[name].append(run)
+            print(f"{name}: {len(rows)} samples" if repeat == 1 else
+                  f"{name} (run {k + 1} of {repeat}): {len(rows)} samples")
+            for key, figures in run.items():
+                if isinstance(figures, dict):
+                    print(f"  {key:38s} median {figures['median']:7.2f}  p99 {figures['p99']:7.2f}  "
+                          f"max {figures['max']:7.2f}")
+    return runs
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=60.0, help="wall seconds of walking")
@@ -156,7 +194,10 @@ def main() -> int:
     parser.add_argument("--awake-cores", action="store_true",
                         help="one SCHED_IDLE busy loop per core during the call (no idle-core wake-ups)")
     parser.add_argument("--modes", default=",".join(MODES), help=f"comma-separated, of {','.join(MODES)}")
+    parser.add_argument("--repeat", type=int, default=1, help="run the modes this many times, interleaved")
     args = parser.parse_args()
+    if args.repeat < 1:
+        parser.error(f"--repeat must be >= 1, got {args.repeat}")
     modes = args.modes.split(",")
     if unknown := sorted(set(modes) - set(MODES)):
         parser.error(f"unknown modes {unknown}; known: {', '.join(MODES)}")
@@ -170,19 +211,19 @@ def main() -> int:
                "awake_cores": args.awake_cores}
     spinners = keep_cores_awake(os.cpu_count() or 1) if args.awake_cores else []
     try:
+        runs = run_modes(modes, args.repeat, args.duration, args.policy)
+        if runs is None:
+            return 1
         for name in modes:
-            mode = MODES[name]
-            rows = link(record(args.duration, args.policy, mode))
-            if len(rows) == 0:
-                print(f"bench_graph_latency: no linked samples ({name})", file=sys.stderr)
-                return 1
-            summary[name] = summarize(rows)
-            summary[name]["load_avg_1min"] = round(os.getloadavg()[0], 2)
-            print(f"{name}: {len(rows)} samples")
-            for key, figures in summary[name].items():
-                if isinstance(figures, dict):
-                    print(f"  {key:38s} median {figures['median']:7.2f}  p99 {figures['p99']:7.2f}  "
-                          f"max {figures['max']:7.2f}")
+            summary[name] = runs[name][0] if args.repeat == 1 else {
+                "runs": runs[name], "total_ms_across_runs": across_runs(runs[name])}
+        if args.repeat > 1:
+            print("total latency across runs [ms]:")
+            for name in modes:
+                spread = summary[name]["total_ms_across_runs"]
+                print(f"  {name:18s} median of medians {spread['median_of_medians']:6.2f}  p99: median "
+                      f"{spread['median_of_p99']:6.2f}, range {spread['min_p99']:.2f}-"
+                      f"{spread['max_p99']:.2f}")
     finally:
         for spinner in spinners:
             spinner.kill()

@@ -72,10 +72,12 @@ def in_start_frame(poses: np.ndarray) -> np.ndarray:
 
 CHAINS = {
     "timers": None,  # config/sim.yaml as it is
-    "events": {"policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}},
+    "events": {"policy_node": {"trigger": "pose", "executor": "events"},
+               "tg_node": {"apply_on_arrival": True, "executor": "events"}},
 }
-"""The control chain driven by its timers (the default) and by events (docs/INTERFACES.md,
-"Timing of the control chain"): both must walk the training env's path."""
+"""The control chain driven by its timers (the default) and by events on rclpy's EventsExecutor,
+the low-latency configuration (docs/INTERFACES.md, "Timing of the control chain"): both must walk
+the training env's path."""
 
 
 @pytest.mark.parametrize("chain", list(CHAINS))
