@@ -22,6 +22,7 @@ from salamander.env import EnvConfig, SalamanderEnv
 from salamander.gaits import CUSTOM_GAIT, command_vector, gait
 from salamander.policy_io import Policy
 from salamander.pose import body_pose_from_girdles
+from salamander.robot import RobotConfig
 
 THREADS = 2
 
@@ -121,12 +122,13 @@ def _set_commands(env: SalamanderEnv, commands: Sequence[Command]) -> None:
 
 def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int, seed: int,
               switches: dict[int, list[Command]], progress: bool = False,
-              observe: Observer | None = None) -> Rollouts:
+              observe: Observer | None = None, robot_cfg: RobotConfig | None = None) -> Rollouts:
     n = len(commands)
     cfg = EnvConfig(num_envs=n, threads=THREADS, episode_steps=steps + 1,
                     action_space=policy.action_space)
     # The sampler needs repertoire numbers; a custom command is written over its placeholder.
-    env = SalamanderEnv(cfg, seed=seed, gaits=[c.gait if c.gait != CUSTOM_GAIT else 1 for c in commands])
+    env = SalamanderEnv(cfg, robot_cfg, seed=seed,
+                        gaits=[c.gait if c.gait != CUSTOM_GAIT else 1 for c in commands])
     phased = env.controller.has_phases
     pose = np.empty((n, steps + 1, 3))
     phase = np.empty((n, steps + 1, env.num_actions)) if phased else None
@@ -164,14 +166,18 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
 
 
 def rollout(policy: Policy, commands: Sequence[CommandLike], episodes: int, duration: float,
-            seed: int = 0, progress: bool = False, observe: Observer | None = None) -> Rollouts:
-    """`episodes` rollouts of `duration` s for every command, all robots in one batch."""
+            seed: int = 0, progress: bool = False, observe: Observer | None = None,
+            robot_cfg: RobotConfig | None = None) -> Rollouts:
+    """`episodes` rollouts of `duration` s for every command, all robots in one batch, in the
+    physics of `robot_cfg` (default: config/robot.yaml, what training used).
+    """
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     if not commands:
         raise ValueError("no commands to roll out")
     robots = [as_command(c) for c in commands for _ in range(episodes)]
-    return _simulate(policy, robots, episodes, steps_for(duration), seed, {}, progress, observe)
+    return _simulate(policy, robots, episodes, steps_for(duration), seed, {}, progress, observe,
+                     robot_cfg)
 
 
 def rollout_sequence(policy: Policy, sequence: Sequence[CommandLike], segment: float,

@@ -1,23 +1,13 @@
 """scripts/bench_graph_latency.py turns arrival times into latencies: the linking of a pose to
 the joint targets it caused, and the summary of repeated runs, on hand-made records."""
 
-import importlib
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-SCRIPTS = Path(__file__).resolve().parents[2] / "scripts"
-
 
 @pytest.fixture(scope="module")
-def bench():
-    sys.path.insert(0, str(SCRIPTS))
-    try:
-        yield importlib.import_module("bench_graph_latency")
-    finally:
-        sys.path.remove(str(SCRIPTS))
+def bench(import_script):
+    return import_script("bench_graph_latency")
 
 
 def a_record(omegas: list[tuple[float, ...]]) -> dict[str, list]:

@@ -60,3 +60,24 @@ def test_joint_space_policy(tmp_path):
     rec = rollout(policy, [Command.from_gait(2)], episodes=1, duration=0.5, seed=0)
     assert rec.phase is None and rec.omega is None and rec.pose.shape == (1, 6, 3)
     assert np.all(np.isfinite(rec.reward))
+
+
+def test_a_rollout_runs_in_the_physics_it_is_given(policy):
+    """`robot_cfg` reaches the env's model (scripts/servo_sensitivity.py relies on it); default:
+    config/robot.yaml, the physics of training."""
+    import dataclasses
+
+    from salamander.robot import load_robot_config
+
+    base = load_robot_config()
+    soft = dataclasses.replace(base, servo=dataclasses.replace(base.servo, kp=20.0, damping=2.27))
+    seen: list[tuple[float, float]] = []
+
+    def gains(env):
+        seen.append((float(env.robot.model.actuator_gainprm[0, 0]), float(env.robot.model.dof_damping[-1])))
+
+    a = rollout(policy, [1], episodes=1, duration=1.0, seed=3, observe=gains)
+    b = rollout(policy, [1], episodes=1, duration=1.0, seed=3, observe=gains, robot_cfg=soft)
+    assert seen[0] == (base.servo.kp, base.servo.damping) and seen[-1] == (20.0, 2.27)
+    np.testing.assert_array_equal(a.phase[:, 0], b.phase[:, 0])  # same reset draws
+    assert not np.allclose(a.pose, b.pose)  # softer servos move the body differently

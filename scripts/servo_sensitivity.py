@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""How a policy's gait depends on the servo model: the same policies under other servo settings.
+
+Each checkpoint is rolled out on one gait (as `eval` does: random initial phases, deterministic
+policy) in the physics of config/robot.yaml and in each `--servo` variant of it, which changes
+only the named fields of its `servo:` block. Printed per variant and policy: speed, the paper's
+cumulative reward in 25 s, mean leg coverage over the last T*, and the most direction reversals
+per second of any leg. A gait that only pays with one servo model is a property of that model,
+not of the method: this is how to tell, before the model is tuned against the real servos.
+
+    python scripts/servo_sensitivity.py --checkpoint RUN/model_600.pt [--checkpoint ...]
+        [--servo kp=20] [--servo kp=40,damping=2.27] [--gait 1] [--episodes 4] [--duration 25]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+
+import numpy as np
+
+from salamander.robot import RobotConfig, ServoConfig, load_robot_config
+from salamander_train.checkpoint import load_any
+from salamander_train.evaluate import REWARD_WINDOW_S, summarize
+from salamander_train.rollout import Command, rollout
+
+SERVO_FIELDS = tuple(f.name for f in dataclasses.fields(ServoConfig))
+
+
+def servo_variant(text: str, base: RobotConfig) -> tuple[str, RobotConfig]:
+    """'kp=20,damping=2.27' -> (label, `base` with those servo fields); ValueError naming the key."""
+    changes: dict[str, float] = {}
+    for item in text.split(","):
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or key not in SERVO_FIELDS:
+            raise ValueError(f"--servo {text!r}: {key!r} is not a servo field ({', '.join(SERVO_FIELDS)}), "
+                             "expected key=value[,key=value]")
+        try:
+            changes[key] = float(value)
+        except ValueError:
+            raise ValueError(f"--servo {text!r}: {key} must be a number, got {value!r}") from None
+    servo = dataclasses.replace(base.servo, **changes)
+    if problems := [f"servo.{key}: {why}" for key, why in servo.validate()]:
+        raise ValueError(f"--servo {text!r}: {'; '.join(problems)}")
+    return text, dataclasses.replace(base, servo=servo)
+
+
+def gait_figures(entry: dict) -> dict[str, float]:
+    """The four figures printed for one rollout group of `evaluate.summarize`."""
+    coverage = [leg["mean"] for leg in entry["leg_coverage"].values()]
+    reversals = [leg["mean"] for leg in entry["leg_reversals_per_s"].values()]
+    return {"speed_mps": entry["speed_mps"]["mean"], "reward_25s": entry["cumulative_reward"]["mean"],
+            "mean_leg_coverage": float(np.mean(coverage)), "max_reversals_per_s": max(reversals)}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--checkpoint", action="append", required=True, help="model_*.pt or a policy dir")
+    parser.add_argument("--servo", action="append", default=[],
+                        help="servo fields to change, key=value[,...]")
+    parser.add_argument("--gait", type=int, default=1)
+    parser.add_argument("--episodes", type=int, default=4)
+    parser.add_argument("--duration", type=float, default=REWARD_WINDOW_S, help="seconds per rollout")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    base = load_robot_config()
+    try:
+        variants = [("config/robot.yaml", base)] + [servo_variant(text, base) for text in args.servo]
+    except ValueError as err:
+        parser.error(str(err))
+    command = Command.from_gait(args.gait)
+    policies = {path: load_any(path) for path in args.checkpoint}
+    print(f"gait {args.gait} ({command.name}), {args.episodes} x {args.duration:g} s; servo of "
+          f"config/robot.yaml: {dataclasses.asdict(base.servo)}")
+    print("| servo | checkpoint | speed [m/s] | cum. reward (25 s) | mean leg coverage "
+          "| max reversals [1/s] |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for label, robot_cfg in variants:
+        for path, policy in policies.items():
+            rollouts = rollout(policy, [command], args.episodes, args.duration, args.seed,
+                               robot_cfg=robot_cfg)
+            window = min(rollouts.duration, REWARD_WINDOW_S)
+            f = gait_figures(summarize(command, rollouts, slice(0, args.episodes), window))
+            print(f"| {label} | {path} | {f['speed_mps']:.3f} | {f['reward_25s']:.2f} | "
+                  f"{f['mean_leg_coverage']:.2f} | {f['max_reversals_per_s']:.2f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
