@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
 
 import numpy as np
@@ -48,9 +49,11 @@ def servo_variant(text: str, base: RobotConfig) -> tuple[str, RobotConfig]:
 
 
 def gait_figures(entry: dict) -> dict[str, float]:
-    """The four figures printed for one rollout group of `evaluate.summarize`."""
-    coverage = [leg["mean"] for leg in entry["leg_coverage"].values()]
-    reversals = [leg["mean"] for leg in entry["leg_reversals_per_s"].values()]
+    """The four figures printed for one rollout group of `evaluate.summarize` (the gait-quality
+    ones NaN for a joint-space policy, which has no phases).
+    """
+    coverage = [leg["mean"] for leg in (entry["leg_coverage"] or {"-": {"mean": math.nan}}).values()]
+    reversals = [leg["mean"] for leg in (entry["leg_reversals_per_s"] or {"-": {"mean": math.nan}}).values()]
     return {"speed_mps": entry["speed_mps"]["mean"], "reward_25s": entry["cumulative_reward"]["mean"],
             "mean_leg_coverage": float(np.mean(coverage)), "max_reversals_per_s": max(reversals)}
 
