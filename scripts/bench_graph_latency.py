@@ -39,7 +39,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from run_graph import ensure_ros_environment, start_graph, stop
+from run_graph import ensure_ros_environment, graph, start_graph, stop
 
 NAMESPACE = "/salamander_bench"
 
@@ -60,13 +60,12 @@ def stamp_key(stamp) -> int:
 
 MODES = {
     "timers": {"policy_node": {"trigger": "timer"}, "tg_node": {"apply_on_arrival": False}},
-    "events": {"policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}},
-    "events_executor": {"policy_node": {"trigger": "pose", "executor": "events"},
-                        "tg_node": {"apply_on_arrival": True, "executor": "events"}},
-    "events_onnx": {"policy_node": {"trigger": "pose", "backend": "onnx"},
-                    "tg_node": {"apply_on_arrival": True}},
-    "events_realtime": {"policy_node": {"trigger": "pose", "realtime_priority": 50},
-                        "tg_node": {"apply_on_arrival": True, "realtime_priority": 50}},
+    "events": graph.EVENT_DRIVEN,
+    "events_executor": graph.LOW_LATENCY,
+    "events_onnx": {"policy_node": {**graph.EVENT_DRIVEN["policy_node"], "backend": "onnx"},
+                    "tg_node": graph.EVENT_DRIVEN["tg_node"]},
+    "events_realtime": {node: {**params, "realtime_priority": 50}
+                        for node, params in graph.EVENT_DRIVEN.items()},
 }
 """Timer-driven (the graph's configuration: a 0.1 s policy timer, new velocities wait for the
 next TG tick), event-driven (the boundary pose starts the period, a new velocity leaves as

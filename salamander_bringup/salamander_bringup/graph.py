@@ -27,6 +27,16 @@ SETUPS: dict[str, tuple[tuple[str, str], ...]] = {
 }
 """(package, executable) per setup, in start order: the backend first, the policy last."""
 
+EVENT_DRIVEN: dict[str, dict[str, object]] = {
+    "policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}}
+"""Parameter overrides that drive the control chain by events instead of its timers: the pose
+at the period boundary starts the policy's period, a new phase velocity leaves as targets at
+once (docs/INTERFACES.md, "Timing of the control chain")."""
+
+LOW_LATENCY: dict[str, dict[str, object]] = {
+    node: {**params, "executor": "events"} for node, params in EVENT_DRIVEN.items()}
+"""EVENT_DRIVEN on rclpy's EventsExecutor: the chain's lowest measured latency, opt-in."""
+
 LIFECYCLE = frozenset({"dynamixel_node"})
 """Executables that are lifecycle nodes (launch_ros starts them as LifecycleNode)."""
 

@@ -24,6 +24,8 @@ import pytest
 from graph_client import GraphClient, require_policy, start_sim_graph
 from ros_graph import requires_ros
 
+from salamander_bringup import graph as bringup
+
 pytestmark = [pytest.mark.ros, pytest.mark.slow, requires_ros]
 
 DURATION = 15.0  # [s sim] of walking compared
@@ -72,8 +74,7 @@ def in_start_frame(poses: np.ndarray) -> np.ndarray:
 
 CHAINS = {
     "timers": None,  # config/sim.yaml as it is
-    "events": {"policy_node": {"trigger": "pose", "executor": "events"},
-               "tg_node": {"apply_on_arrival": True, "executor": "events"}},
+    "events": bringup.LOW_LATENCY,
 }
 """The control chain driven by its timers (the default) and by events on rclpy's EventsExecutor,
 the low-latency configuration (docs/INTERFACES.md, "Timing of the control chain"): both must walk
