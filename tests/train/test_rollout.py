@@ -63,7 +63,7 @@ def test_joint_space_policy(tmp_path):
 
 
 def test_a_rollout_runs_in_the_physics_it_is_given(policy):
-    """`robot_cfg` reaches the env's model (scripts/servo_sensitivity.py relies on it); default:
+    """`robot_cfg` reaches the env's model (scripts/physics_sensitivity.py relies on it); default:
     config/robot.yaml, the physics of training."""
     import dataclasses
 

@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
-"""How a policy's gait depends on the servo model: the same policies under other servo settings.
+"""How a policy's gait depends on the physics model: the same policies under other robot settings.
 
 Each checkpoint is rolled out on one gait (as `eval` does: random initial phases, deterministic
-policy) in the physics of config/robot.yaml and in each `--servo` variant of it, which changes
-only the named fields of its `servo:` block. Printed per variant and policy: speed, the paper's
-cumulative reward in 25 s, mean leg coverage over the last T*, and the most direction reversals
-per second of any leg. A gait that only pays with one servo model is a property of that model,
-not of the method: this is how to tell, before the model is tuned against the real servos.
+policy) in the physics of config/robot.yaml and in each `--variant` of it, which changes only
+the named fields: the floor's `ground_friction`, `mass_scale`, or a servo field as `servo.kp`.
+Printed per variant and policy: speed, the paper's cumulative reward in 25 s, mean leg coverage
+over the last T*, and the most direction reversals per second of any leg. A gait that only pays
+with one model is a property of that model, not of the method: this is how to tell, before the
+model is tuned against the real robot (the paper tunes friction, masses and servo gains).
 
-    python scripts/servo_sensitivity.py --checkpoint RUN/model_600.pt [--checkpoint ...]
-        [--servo kp=20] [--servo kp=40,damping=2.27] [--gait 1] [--episodes 4] [--duration 25]
+    python scripts/physics_sensitivity.py --checkpoint RUN/model_600.pt [--checkpoint ...]
+        [--variant servo.kp=20] [--variant ground_friction=0.4,servo.damping=2.27]
+        [--gait 1] [--episodes 4] [--duration 25]
 """
 
 from __future__ import annotations
@@ -26,26 +28,35 @@ from salamander_train.checkpoint import load_any
 from salamander_train.evaluate import REWARD_WINDOW_S, summarize
 from salamander_train.rollout import Command, rollout
 
+ROBOT_FIELDS = ("ground_friction", "mass_scale")
 SERVO_FIELDS = tuple(f.name for f in dataclasses.fields(ServoConfig))
+VARIANT_KEYS = ROBOT_FIELDS + tuple(f"servo.{name}" for name in SERVO_FIELDS)
 
 
-def servo_variant(text: str, base: RobotConfig) -> tuple[str, RobotConfig]:
-    """'kp=20,damping=2.27' -> (label, `base` with those servo fields); ValueError naming the key."""
-    changes: dict[str, float] = {}
+def physics_variant(text: str, base: RobotConfig) -> tuple[str, RobotConfig]:
+    """'ground_friction=0.4,servo.kp=20' -> (label, `base` with those fields); ValueError naming the key."""
+    robot: dict[str, float] = {}
+    servo: dict[str, float] = {}
     for item in text.split(","):
         key, sep, value = item.partition("=")
         key = key.strip()
-        if not sep or key not in SERVO_FIELDS:
-            raise ValueError(f"--servo {text!r}: {key!r} is not a servo field ({', '.join(SERVO_FIELDS)}), "
-                             "expected key=value[,key=value]")
+        if not sep or key not in VARIANT_KEYS:
+            raise ValueError(f"--variant {text!r}: {key!r} is not a physics field "
+                             f"({', '.join(VARIANT_KEYS)}), expected key=value[,key=value]")
         try:
-            changes[key] = float(value)
+            number = float(value)
         except ValueError:
-            raise ValueError(f"--servo {text!r}: {key} must be a number, got {value!r}") from None
-    servo = dataclasses.replace(base.servo, **changes)
-    if problems := [f"servo.{key}: {why}" for key, why in servo.validate()]:
-        raise ValueError(f"--servo {text!r}: {'; '.join(problems)}")
-    return text, dataclasses.replace(base, servo=servo)
+            raise ValueError(f"--variant {text!r}: {key} must be a number, got {value!r}") from None
+        if key.startswith("servo."):
+            servo[key.removeprefix("servo.")] = number
+        else:
+            robot[key] = number
+    cfg = dataclasses.replace(base, servo=dataclasses.replace(base.servo, **servo), **robot)
+    problems = [f"{key}: {why}" for key, why in cfg.validate()]
+    problems += [f"servo.{key}: {why}" for key, why in cfg.servo.validate()]
+    if problems:
+        raise ValueError(f"--variant {text!r}: {'; '.join(problems)}")
+    return text, cfg
 
 
 def gait_figures(entry: dict) -> dict[str, float]:
@@ -61,8 +72,8 @@ def gait_figures(entry: dict) -> dict[str, float]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--checkpoint", action="append", required=True, help="model_*.pt or a policy dir")
-    parser.add_argument("--servo", action="append", default=[],
-                        help="servo fields to change, key=value[,...]")
+    parser.add_argument("--variant", action="append", default=[],
+                        help=f"physics fields to change, key=value[,...]; keys: {', '.join(VARIANT_KEYS)}")
     parser.add_argument("--gait", type=int, default=1)
     parser.add_argument("--episodes", type=int, default=4)
     parser.add_argument("--duration", type=float, default=REWARD_WINDOW_S, help="seconds per rollout")
@@ -70,14 +81,15 @@ def main() -> int:
     args = parser.parse_args()
     base = load_robot_config()
     try:
-        variants = [("config/robot.yaml", base)] + [servo_variant(text, base) for text in args.servo]
+        variants = [("config/robot.yaml", base)] + [physics_variant(text, base) for text in args.variant]
     except ValueError as err:
         parser.error(str(err))
     command = Command.from_gait(args.gait)
     policies = {path: load_any(path) for path in args.checkpoint}
-    print(f"gait {args.gait} ({command.name}), {args.episodes} x {args.duration:g} s; servo of "
-          f"config/robot.yaml: {dataclasses.asdict(base.servo)}")
-    print("| servo | checkpoint | speed [m/s] | cum. reward (25 s) | mean leg coverage "
+    print(f"gait {args.gait} ({command.name}), {args.episodes} x {args.duration:g} s; config/robot.yaml: "
+          f"ground_friction {base.ground_friction}, mass_scale {base.mass_scale}, "
+          f"servo {dataclasses.asdict(base.servo)}")
+    print("| physics | checkpoint | speed [m/s] | cum. reward (25 s) | mean leg coverage "
           "| max reversals [1/s] |")
     print("| --- | --- | --- | --- | --- | --- |")
     for label, robot_cfg in variants:
