@@ -7,7 +7,11 @@ training env's reward and its body-frame velocity. It tells whether a gait that 
 phase circle at a constant rate can earn the gait's reward in this model, so that a learned
 policy that oscillates its legs instead can be read as the physics' answer or the learner's.
 
-    python scripts/open_loop_gaits.py --gait 3 --per 12 [--mag 0.8] [--threads 2]
+With --hold-spine the spine does not move: its phase velocity is 0 and its phase is set to 0 or
+pi (the largest bend to either side, in turn over the draws), and only the four legs' 2^4 sign
+patterns run. That is the paper's lateral gait: the spine bent to one side, the legs driving.
+
+    python scripts/open_loop_gaits.py --gait 3 --per 12 [--mag 0.8] [--threads 2] [--hold-spine]
 """
 
 from __future__ import annotations
@@ -26,6 +30,22 @@ from salamander.pose import body_pose_from_girdles
 DURATION = 25.0  # [s] the paper's cumulative-reward window
 
 
+def sign_patterns(hold_spine: bool) -> np.ndarray:
+    """Every sign pattern of the phase velocities (LF, LH, RF, RH, S): 2^5 rows, or 2^4 with the
+    spine's velocity 0.
+    """
+    if hold_spine:
+        return np.array([signs + (0.0,) for signs in itertools.product([-1.0, 1.0], repeat=4)])
+    return np.array(list(itertools.product([-1.0, 1.0], repeat=5)))
+
+
+def held_spine_phases(phase: np.ndarray) -> np.ndarray:
+    """`phase` (N, 5) with the spine's phase at its largest bend, 0 and pi in turn over the rows."""
+    held = phase.copy()
+    held[:, 4] = np.where(np.arange(len(phase)) % 2 == 0, 0.0, np.pi)
+    return held
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--gait", type=int, required=True)
@@ -34,12 +54,15 @@ def main() -> None:
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--seed", type=int, default=11)
     p.add_argument("--top", type=int, default=8)
+    p.add_argument("--hold-spine", action="store_true", help="spine still, at its largest bend")
     args = p.parse_args()
-    patterns = np.array(list(itertools.product([-1.0, 1.0], repeat=5)))
+    patterns = sign_patterns(args.hold_spine)
     n = len(patterns) * args.per
     steps = round(DURATION / CTRL_DT)
     env = SalamanderEnv(EnvConfig(num_envs=n, threads=args.threads, episode_steps=steps + 10),
                         seed=args.seed, gaits=[args.gait])  # fmt: skip
+    if args.hold_spine:
+        env.controller.set_phase(held_spine_phases(env.controller.phase))
     phase0 = env.controller.phase.copy()
     action = torch.as_tensor(np.repeat(patterns, args.per, axis=0) * args.mag, dtype=torch.float32)
     pose0 = body_pose_from_girdles(env.sim.front, env.sim.hind)
