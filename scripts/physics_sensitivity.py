@@ -23,6 +23,7 @@ import sys
 
 import numpy as np
 
+from salamander import config
 from salamander.robot import RobotConfig, ServoConfig, load_robot_config
 from salamander_train.checkpoint import load_any
 from salamander_train.evaluate import REWARD_WINDOW_S, summarize
@@ -34,9 +35,11 @@ VARIANT_KEYS = ROBOT_FIELDS + tuple(f"servo.{name}" for name in SERVO_FIELDS)
 
 
 def physics_variant(text: str, base: RobotConfig) -> tuple[str, RobotConfig]:
-    """'ground_friction=0.4,servo.kp=20' -> (label, `base` with those fields); ValueError naming the key."""
-    robot: dict[str, float] = {}
-    servo: dict[str, float] = {}
+    """'ground_friction=0.4,servo.kp=20' -> (label, `base` with those fields); ValueError naming the key.
+
+    The changed configuration goes through the same checks as config/robot.yaml itself.
+    """
+    data = config.to_dict(base)
     for item in text.split(","):
         key, sep, value = item.partition("=")
         key = key.strip()
@@ -47,16 +50,9 @@ def physics_variant(text: str, base: RobotConfig) -> tuple[str, RobotConfig]:
             number = float(value)
         except ValueError:
             raise ValueError(f"--variant {text!r}: {key} must be a number, got {value!r}") from None
-        if key.startswith("servo."):
-            servo[key.removeprefix("servo.")] = number
-        else:
-            robot[key] = number
-    cfg = dataclasses.replace(base, servo=dataclasses.replace(base.servo, **servo), **robot)
-    problems = [f"{key}: {why}" for key, why in cfg.validate()]
-    problems += [f"servo.{key}: {why}" for key, why in cfg.servo.validate()]
-    if problems:
-        raise ValueError(f"--variant {text!r}: {'; '.join(problems)}")
-    return text, cfg
+        section, _, name = key.rpartition(".")
+        (data[section] if section else data)[name] = number
+    return text, config.from_dict(RobotConfig, data, f"--variant {text!r}")
 
 
 def gait_figures(entry: dict) -> dict[str, float]:
