@@ -1,5 +1,6 @@
 """Rollouts: seeded, commands applied as given, switched in place without reset, joint policies."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -9,6 +10,7 @@ from rsl_rl.modules import MLP
 
 from salamander.constants import OMEGA_MAX
 from salamander.pose import wrap_angle
+from salamander.robot import load_robot_config
 from salamander_train.checkpoint import load_any
 from salamander_train.rollout import Command, rollout, rollout_sequence
 
@@ -65,10 +67,6 @@ def test_joint_space_policy(tmp_path):
 def test_a_rollout_runs_in_the_physics_it_is_given(policy):
     """`robot_cfg` reaches the env's model (scripts/physics_sensitivity.py relies on it); default:
     config/robot.yaml, the physics of training."""
-    import dataclasses
-
-    from salamander.robot import load_robot_config
-
     base = load_robot_config()
     soft = dataclasses.replace(base, servo=dataclasses.replace(base.servo, kp=20.0, damping=2.27))
     seen: list[tuple[float, float]] = []
