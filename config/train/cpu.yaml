@@ -6,6 +6,7 @@ notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: an update of 42,000 transitions with 20 epochs takes minutes on 2 cores, and many small updates learn faster per wall-clock second"
   network: "[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update cost"
   epochs: "5 epochs instead of 20, matching the 13x smaller batch (rsl-rl's default)"
+  value_network: "separate actor and critic MLPs (rsl-rl's default) instead of the paper's shared backbone: with a shared backbone none of seeds 0-3 swept every leg in 250 updates, with separate networks two did (docs/TRAINING.md)"
   iterations: "2,301 updates (7.4 M control steps) instead of 100,000 episodes (30 M steps): what two CPU cores give in about 1.5 h"
 env:
   num_envs: 64
@@ -17,6 +18,7 @@ network:
   hidden_dims: [256, 128, 64]
   activation: elu
   distribution: beta
+  value_network: separate
 ppo:
   num_learning_epochs: 5
   num_mini_batches: 4

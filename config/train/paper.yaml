@@ -4,7 +4,7 @@ notes:
   batch: "140 envs x 300 steps = 42,000 transitions per update (the paper's batch size)"
   iterations: "100,000 training episodes / 140 envs, rounded up: 715 updates"
   distribution: "Beta on [-1, 1] (rsl-rl-lib's BetaDistribution): the paper bounds omega to [-pi/2, pi/2] and keeps the entropy bonus 0.01; a Gaussian clipped at the bound lets that bonus grow the std without limit (docs/TRAINING.md)"
-  value_network: "separate actor and critic MLPs of the same widths: the paper's value network shares the policy's backbone, but rsl-rl-lib 5.5's runner builds the actor and the critic as two independent models and its PPO optimises chain(actor, critic) parameters, so a shared trunk would be a change to the learner, not to its configuration (docs/TRAINING.md)"
+  value_network: "shared: the critic is the actor's hidden layers with its own one-unit output layer, as the paper's Implementation Details say (salamander_train/shared_backbone.py)"
 env:
   num_envs: 140
   threads: 2
@@ -15,6 +15,7 @@ network:
   hidden_dims: [1024, 512, 256]
   activation: elu
   distribution: beta
+  value_network: shared
 ppo:
   num_learning_epochs: 20
   num_mini_batches: 4

@@ -8,12 +8,16 @@ from rsl_rl.utils import resolve_nn_activation
 from salamander import config
 from salamander.env import EnvConfig
 from salamander.resources import data_path
+from salamander_train.shared_backbone import ALGORITHM as SHARED_BACKBONE_PPO
 
 PRESET_DIR = data_path("config", "train")
 
 
 DISTRIBUTIONS: dict[str, str] = {"gaussian": "GaussianDistribution", "beta": "BetaDistribution"}
 """The actor's action distributions (rsl-rl-lib classes), by preset name."""
+
+VALUE_NETWORKS: dict[str, str] = {"separate": "PPO", "shared": SHARED_BACKBONE_PPO}
+"""The algorithm class (rsl-rl-lib's `algorithm.class_name`) for each critic layout."""
 
 
 @dataclass(frozen=True)
@@ -25,6 +29,10 @@ class NetConfig:
     entropy bonus cannot buy spread beyond it. `gaussian` is the unbounded Gaussian with a
     state-independent std (`init_std`, optionally bounded by `std_max`) whose samples the
     controller clips.
+
+    `value_network: shared` is the paper's critic: the actor's hidden layers with an output layer
+    of its own (salamander_train.shared_backbone); `separate` is rsl-rl's default, a critic MLP
+    of the same widths with its own hidden layers.
     """
 
     hidden_dims: list[int] = field(default_factory=lambda: [1024, 512, 256])
@@ -32,6 +40,7 @@ class NetConfig:
     distribution: str = "gaussian"
     init_std: float = 1.0  # gaussian only
     std_max: float | None = None  # gaussian only: upper bound of the std (None: unbounded)
+    value_network: str = "separate"
 
     def validate(self):
         if not self.hidden_dims or min(self.hidden_dims) < 1:
@@ -40,6 +49,9 @@ class NetConfig:
             yield "activation", problem
         if self.distribution not in DISTRIBUTIONS:
             yield "distribution", f"must be one of {', '.join(DISTRIBUTIONS)}, got {self.distribution!r}"
+        if self.value_network not in VALUE_NETWORKS:
+            yield "value_network", (f"must be one of {', '.join(VALUE_NETWORKS)}, "
+                                    f"got {self.value_network!r}")
         if self.init_std <= 0:
             yield "init_std", f"must be > 0, got {self.init_std}"
         if self.std_max is not None and self.std_max < self.init_std:

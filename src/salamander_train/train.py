@@ -17,6 +17,7 @@ import yaml
 from rsl_rl.runners import OnPolicyRunner
 from tqdm import tqdm
 
+from salamander import config
 from salamander.env import SalamanderEnv
 from salamander.policy_io import PolicyFileError, load_checkpoint
 from salamander.robot import RobotConfig, load_robot_config
@@ -33,7 +34,7 @@ from salamander_train.distributed import (
     rank_seed,
     world_from_env,
 )
-from salamander_train.presets import TrainConfig
+from salamander_train.presets import VALUE_NETWORKS, TrainConfig
 from salamander_train.provenance import code_commit, code_dirty
 
 
@@ -52,7 +53,7 @@ def runner_config(cfg: TrainConfig) -> dict:
                   "distribution_cfg": net.distribution_cfg()},
         "critic": {"class_name": "MLPModel", "hidden_dims": list(net.hidden_dims),
                    "activation": net.activation, "obs_normalization": False},
-        "algorithm": {"class_name": "PPO", **dataclasses.asdict(cfg.ppo),
+        "algorithm": {"class_name": VALUE_NETWORKS[net.value_network], **dataclasses.asdict(cfg.ppo),
                       "symmetry_cfg": symmetry if cfg.augmentation else None},
     }
 
@@ -120,6 +121,22 @@ def _lookup(data: object, dotted: str) -> object:
     return data
 
 
+def with_defaults(recorded: dict) -> dict:
+    """A recorded config.yaml with the settings it does not name filled in with their defaults.
+
+    A setting added after a run started is given a default that keeps the earlier behaviour, so
+    for that run it is the value it was trained with; a section that no longer loads is left as
+    recorded and compared key by key.
+    """
+    filled = dict(recorded)
+    for key, cls in (("train", TrainConfig), ("robot", RobotConfig)):
+        if isinstance(recorded.get(key), dict):
+            with contextlib.suppress(config.ConfigError):
+                filled[key] = yaml.safe_load(yaml.safe_dump(
+                    dataclasses.asdict(config.from_dict(cls, recorded[key], key)), sort_keys=False))
+    return filled
+
+
 def check_resume_config(run_dir: Path, resolved: dict) -> bool:
     """Refuse to resume a run with other settings than it was trained with, naming each differing
     key: one run directory must hold one experiment, and its config.yaml the settings of all its
@@ -132,7 +149,9 @@ def check_resume_config(run_dir: Path, resolved: dict) -> bool:
         recorded = yaml.safe_load(path.read_text())
     except yaml.YAMLError as err:
         raise UsageError(f"--resume: {path} is not valid YAML ({str(err).splitlines()[0]})") from None
-    differing = [k for k in config_differences(recorded, resolved)
+    if not isinstance(recorded, dict):
+        raise UsageError(f"--resume: {path} does not hold a mapping of settings")
+    differing = [k for k in config_differences(with_defaults(recorded), resolved)
                  if not any(k == n or k.startswith(n + ".") for n in NOT_SETTINGS)]
     if differing:
         shown = "; ".join(f"{k}: run {_lookup(recorded, k)!r}, now {_lookup(resolved, k)!r}"

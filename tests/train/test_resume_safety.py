@@ -108,6 +108,7 @@ def _changed_preset(tmp_path: Path, section: str, key: str, value) -> Path:
 @pytest.mark.parametrize(("extra", "changed", "key"), [
     ([], ("ppo", "learning_rate", 2.0e-3), "train.ppo.learning_rate"),
     ([], ("network", "hidden_dims", [128, 64]), "train.network.hidden_dims"),
+    ([], ("network", "value_network", "shared"), "train.network.value_network"),
     (["--num-envs", "8"], None, "train.env.num_envs"),
     (["--no-coverage"], None, "train.env.coverage_reward"),
     (["--seed", "3"], None, "seed"),
@@ -141,3 +142,15 @@ def test_train_errors_through_python_m_have_no_traceback(tmp_path):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: unknown preset 'banana' (shipped: cpu, ")
     assert not (tmp_path / "run").exists()
+
+
+def test_a_run_recorded_before_a_setting_existed_resumes_with_its_default(run_copy):
+    """A setting added to the presets later (here the critic layout) is, for an older run, the
+    default that keeps the earlier behaviour; that run resumes, and a different value does not.
+    """
+    recorded = yaml.safe_load((run_copy / "config.yaml").read_text())
+    del recorded["train"]["network"]["value_network"]
+    (run_copy / "config.yaml").write_text(yaml.safe_dump(recorded, sort_keys=False))
+    r = cli("train", "--preset", "cpu", *TINY, "--iterations", "3", "--run-dir", str(run_copy), "--resume")
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert load_checkpoint(latest_checkpoint(run_copy))["iter"] == 2
