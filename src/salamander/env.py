@@ -27,7 +27,7 @@ class EnvConfig:
     """Environment settings; `train` presets under config/train/ fill these."""
 
     num_envs: int = 64
-    threads: int = 2
+    threads: int = 2  # physics worker threads; a training run gives torch as many CPU threads
     episode_steps: int = EPISODE_STEPS
     action_space: str = "phase"  # "phase" (ours) or "joint" (end-to-end baseline)
     coverage_reward: bool = True  # False: w_6 = 0 (ablation "w/o Cov.")

@@ -89,7 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--iterations", type=positive(int), default=None, help="override max_iterations")
     t.add_argument("--num-envs", type=positive(int), default=None, help="override env.num_envs")
     t.add_argument("--threads", type=positive(int), default=None,
-                   help="override env.threads (physics threads)")
+                   help="override env.threads (the physics' threads and torch's CPU threads)")
     t.add_argument("--steps-per-env", type=positive(int), default=None, help="override num_steps_per_env")
     t.add_argument("--smoothness-weight", type=non_negative(float), default=None,
                    help="override env.smoothness_weight (the E2E baseline's action-smoothing weight)")

@@ -262,6 +262,10 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
             run_dir.mkdir(parents=True, exist_ok=True)
             if not recorded:
                 (run_dir / "config.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
+        # The learner's numbers depend on torch's CPU thread count (the order of its float sums),
+        # which defaults to the machine's cores; fixed to the run's own setting, a seed's run is
+        # the same on any machine. The physics gives the same numbers on any thread count.
+        torch.set_num_threads(env_cfg.threads)
         torch.manual_seed(own_seed)
         np.random.seed(own_seed)
         env = SalamanderEnv(env_cfg, robot_cfg, seed=own_seed)

@@ -90,3 +90,20 @@ def test_sigterm_saves_a_checkpoint_that_resume_continues(tmp_path):
 
     session = json.loads((run / "sessions.jsonl").read_text().splitlines()[-1])
     assert session["interrupted"] and session["iterations"] == saved[-1] + 1
+
+
+def test_a_seeds_run_does_not_depend_on_the_machines_thread_default(tmp_path):
+    """torch's CPU thread count changes the order of its float sums, and by default it is the
+    machine's core count (or OMP_NUM_THREADS): a run takes it from `--threads` instead, so the
+    same preset, seed and --threads train the same parameters whatever the environment says.
+    64 envs x 16 steps is a batch large enough for torch to split its sums over threads.
+    """
+    args = ("train", "--preset", "cpu", "--seed", "0", "--threads", "1", "--num-envs", "64",
+            "--steps-per-env", "16", "--iterations", "2")
+    params = []
+    for omp in ("1", "2"):
+        run = tmp_path / f"omp{omp}"
+        r = cli(*args, "--run-dir", str(run), env={"OMP_NUM_THREADS": omp})
+        assert r.returncode == 0, r.stderr[-2000:]
+        params.append(load_checkpoint(latest_checkpoint(run))["actor_state_dict"])
+    assert all(torch.equal(params[0][k], params[1][k]) for k in params[0])
