@@ -90,7 +90,12 @@ def resolved_config(cfg: TrainConfig, robot_cfg: RobotConfig, preset: str | None
                 "robot": dataclasses.asdict(robot_cfg), "seed": seed, "device": device}
     if distributed is not None:
         resolved["distributed"] = distributed
-    return yaml.safe_load(yaml.safe_dump(resolved, sort_keys=False))
+    return as_read_back(resolved)
+
+
+def as_read_back(data: dict) -> dict:
+    """`data` as writing it to YAML and reading it back gives it (tuples become lists, ...)."""
+    return yaml.safe_load(yaml.safe_dump(data, sort_keys=False))
 
 
 NOT_SETTINGS: tuple[str, ...] = ("preset", "train.notes", "device", "distributed")
@@ -132,8 +137,7 @@ def with_defaults(recorded: dict) -> dict:
     for key, cls in (("train", TrainConfig), ("robot", RobotConfig)):
         if isinstance(recorded.get(key), dict):
             with contextlib.suppress(config.ConfigError):
-                filled[key] = yaml.safe_load(yaml.safe_dump(
-                    dataclasses.asdict(config.from_dict(cls, recorded[key], key)), sort_keys=False))
+                filled[key] = as_read_back(dataclasses.asdict(config.from_dict(cls, recorded[key], key)))
     return filled
 
 
