@@ -5,14 +5,12 @@ import json
 
 import numpy as np
 import pytest
-import yaml
 from train_cli import cli
 
 from salamander.gaits import CATEGORIES, GAITS, gaits_in
 from salamander_train.__main__ import main
 from salamander_train.experiments.data import load_records, read_curves
 from salamander_train.experiments.paper_values import PAPER_DEVIATION, PAPER_REWARD, PAPER_REWARD_CATEGORY
-from salamander_train.experiments.record import Protocol, _manifest
 
 PNG = b"\x89PNG\r\n\x1a\n"
 FIGURES = ("curves.png", "coverage_backward.png", "symmetry_diagonal.png", "trajectories.png",
@@ -36,7 +34,6 @@ def test_record_holds_what_the_report_needs(records):
     assert manifest["training"]["preset"] == "cpu"
     assert manifest["training"]["preset_overrides"] == {"env.num_envs": 4, "runner.num_steps_per_env": 8}
     assert manifest["protocol"]["seed"] == 3 and manifest["protocol"]["episodes_dev"] == 2
-    assert manifest["training"]["stages_in_effect"] == []  # the cpu preset's first stage: update 1501
     for name in ("config.yaml", "curves.csv", "policy/policy.json", "policy/policy.pt", "eval_reward.json",
                  "eval_deviation.json", "equivariance.json", "rollouts.npz"):
         assert (rec / name).is_file(), name
@@ -55,15 +52,6 @@ def test_record_holds_what_the_report_needs(records):
     assert eq["states"] == 22 * 40 + 60 and set(eq["elements"]) == {"g1", "g2", "g1g2"}
     with np.load(records / "e2e_seed0" / "rollouts.npz") as a:
         assert "phase" not in a.files and a["pose"].shape == (22, 41, 3)
-
-
-def test_record_names_the_stages_its_checkpoint_had_begun(tiny_runs):
-    cfg = yaml.safe_load((tiny_runs["ours"] / "config.yaml").read_text())
-    cfg["train"]["stages"] = [{"from_iteration": it, "weights": None, "action_std_max": 0.5,
-                               "mirror_loss_coeff": None, "reason": "test"} for it in (1, 3, 5)]
-    begun = [_manifest("ours", {}, cfg, {"iteration": it}, Protocol())["training"]["stages_in_effect"]
-             for it in (0, 3, 4, 9)]
-    assert begun == [[], [1, 3], [1, 3], [1, 3, 5]]
 
 
 def test_stand_in_is_refused_unless_asked(tiny_runs, tmp_path, capsys):
@@ -129,7 +117,7 @@ def test_equivariance_and_provenance_quote_the_records(records, report):
         assert f"| {eq['states']} | {eq['action_norm']:.3f} | {g1['mean']:.3f} ({100 * g1['relative']:.1f} %)" in text
     assert "| ours_seed0 | Ours | no | 0 |" in text and "| wo_cov_seed0 | w/o Cov. | yes | 0 |" in text
     assert ": one seed each, so a difference between these methods is a single sample" in text
-    assert "| stages begun (from update) |" in text and "| cpu (env.num_envs=4, runner.num_steps_per_env=8) | none |" in text
+    assert "| cpu (env.num_envs=4, runner.num_steps_per_env=8) | 1 × 3 s;" in text
     assert "STAND-IN for w/o Aug." in text
 
 

@@ -105,8 +105,7 @@ def _manifest(method: str, seed: int) -> dict:
                     "episodes": ITERATIONS * PER_ITERATION / 300, "wall_clock_s": WALL[method][seed],
                     "sessions": 1, "sessions_wall_clock_s": WALL[method][seed], "run_finished_at_checkpoint": True},
             "training": {"seed": seed, "preset": "cpu", "preset_overrides": {}, "action_space": space,
-                         "coverage_reward": cov, "augmentation": aug, "hidden_dims": [256, 128, 64], "notes": {},
-                         "stages_in_effect": []},
+                         "coverage_reward": cov, "augmentation": aug, "hidden_dims": [256, 128, 64], "notes": {}},
             "protocol": {"episodes_reward": 3, "duration_reward": 25.0, "episodes_dev": 10, "duration_dev": 100.0,
                          "duration_figures": 30.0, "segment": 15.0, "seed": 0},
             "recorded_at": "2026-01-01T00:00:00+00:00", "code_commit": "synthetic"}

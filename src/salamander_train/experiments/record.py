@@ -201,10 +201,7 @@ def _manifest(method: str, mismatch: dict, cfg: dict, run: dict, protocol: Proto
         "training": {"seed": cfg["seed"], "preset": preset, "preset_overrides": overrides,
                      "action_space": t["env"]["action_space"], "coverage_reward": t["env"]["coverage_reward"],
                      "augmentation": t["augmentation"], "hidden_dims": t["network"]["hidden_dims"],
-                     "notes": t.get("notes", {}),
-                     # A preset's later stages change weights or std; a record states which had begun.
-                     "stages_in_effect": [st["from_iteration"] for st in t.get("stages", [])
-                                          if st["from_iteration"] <= run["iteration"]]},
+                     "notes": t.get("notes", {})},
         "protocol": dataclasses.asdict(protocol),
         "recorded_at": datetime.now(UTC).isoformat(timespec="seconds"),
         "code_commit": code_commit(),

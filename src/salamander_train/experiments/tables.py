@@ -307,17 +307,10 @@ def equivariance_table(records: Sequence[Record]) -> str:
     return table(head, rows)
 
 
-def _stages(begun: list[int] | None) -> str:
-    """The stages a record's checkpoint had begun; "not recorded" for records older than the field."""
-    if begun is None:
-        return "not recorded"
-    return ", ".join(map(str, begun)) or "none"
-
-
 def provenance_table(records: Sequence[Record]) -> str:
     """Where every number came from: run, checkpoint, budget, preset and rollout protocol."""
     head = ["record", "method", "stand-in", "seed", "run", "checkpoint", "iterations", "env steps",
-            "episodes", "train wall-clock [s]", "preset", "stages begun (from update)",
+            "episodes", "train wall-clock [s]", "preset",
             "protocol (reward; deviation; figures)", "rollout seed", "recorded"]
     rows = []
     for r in records:
@@ -328,7 +321,6 @@ def provenance_table(records: Sequence[Record]) -> str:
             f"`{run['dir']}`", run["checkpoint"], f"{run['iterations']:,}", f"{run['env_steps']:,}",
             f"{run['episodes']:,.0f}", f"{run['wall_clock_s']:,.0f}",
             tr["preset"] + (f" ({overrides})" if overrides else ""),
-            _stages(tr.get("stages_in_effect")),
             f"{p['episodes_reward']} × {p['duration_reward']:g} s; {p['episodes_dev']} × "
             f"{p['duration_dev']:g} s; {p['duration_figures']:g} s, {p['segment']:g} s/segment",
             str(p["seed"]), r.manifest["recorded_at"]])
