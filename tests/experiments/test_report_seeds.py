@@ -4,6 +4,7 @@ per-seed values (half the range with two seeds), a difference is called only bey
 the two spreads, and the E2E sweep section with and without experiments/e2e_sweep.json."""
 
 import csv
+import dataclasses
 import json
 import math
 import shutil
@@ -18,6 +19,7 @@ from salamander_train.experiments.data import RecordError
 from salamander_train.experiments.paper_values import PAPER_DEVIATION, PAPER_REWARD
 from salamander_train.experiments.report import write_report
 from salamander_train.experiments.text import PAPER_ENV_STEPS
+from salamander_train.presets import load_preset
 
 LEGS = ("LF", "LH", "RF", "RH")
 DT, STEPS = 0.1, 300  # 30 s figure rollouts
@@ -335,3 +337,20 @@ def test_spread_is_half_the_range_with_two_seeds():
     assert (s.mean, s.spread) == (11.0, 1.0)
     assert math.isclose(seed_stat([1.0, 2.0, 3.0]).spread, math.sqrt(2 / 3))
     assert seed_stat([4.0]).spread is None
+
+
+def test_records_of_a_preset_that_changed_since_say_so(tmp_path):
+    """A record names its preset; where the preset's network or PPO settings have changed since
+    the run, the report says which, then and now, so the name does not stand for today's preset.
+    """
+    root = build(tmp_path / "exp")
+    now = dataclasses.asdict(load_preset("cpu"))
+    for name, lr in (("ours_seed0", 5e-3), ("ours_seed1", now["ppo"]["learning_rate"])):
+        path = root / name / "config.yaml"
+        cfg = yaml.safe_load(path.read_text())
+        cfg["train"] |= {"network": now["network"], "ppo": now["ppo"] | {"learning_rate": lr}}
+        path.write_text(yaml.safe_dump(cfg))
+    header = write_report(root, tmp_path / "REPORT.md").read_text().split("\n## 1.")[0]
+    assert (f"**`ours_seed0` trained with the `cpu` preset as it was then: ppo.learning_rate 0.005 "
+            f"(the preset now: {now['ppo']['learning_rate']!r}). Their numbers describe that setting.**") in header
+    assert "`ours_seed1` trained" not in header and header.count("as it was then") == 1
