@@ -63,6 +63,22 @@ def method_mismatch(method: str, train_cfg: dict) -> dict[str, tuple[object, obj
     return {k: (want, found[k]) for k, want in layout.METHOD_FLAGS[method].items() if found[k] != want}
 
 
+PRESET_PARTS = ("network", "ppo")
+"""The config parts that only a preset sets (the CLI cannot), so they identify it."""
+
+
+def preset_drift(train_cfg: dict, preset: str) -> dict[str, tuple[object, object]]:
+    """{"part.key": (run's value, preset's value now)} where a run's network and PPO settings differ
+    from those of the named preset as it is today; {} for a preset that is not shipped any more.
+    """
+    path = PRESET_DIR / f"{preset}.yaml"
+    if not path.is_file():
+        return {}
+    now = dataclasses.asdict(load_preset(str(path)))
+    return {f"{part}.{k}": (train_cfg[part][k], v) for part in PRESET_PARTS
+            for k, v in now[part].items() if k in train_cfg.get(part, {}) and train_cfg[part][k] != v}
+
+
 def infer_preset(train_cfg: dict) -> tuple[str, dict]:
     """(preset name, overrides) whose network and PPO settings the run used; ('custom', {}) if none.
 
@@ -71,7 +87,7 @@ def infer_preset(train_cfg: dict) -> tuple[str, dict]:
     """
     for path in sorted(PRESET_DIR.glob("*.yaml")):
         preset = dataclasses.asdict(load_preset(str(path)))
-        if all(preset[k] == train_cfg[k] for k in ("network", "ppo")):
+        if all(preset[k] == train_cfg[k] for k in PRESET_PARTS):
             overrides = {f"{part}.{k}": v for part in ("env", "runner")
                          for k, v in train_cfg[part].items()
                          if k in preset[part] and preset[part][k] != v

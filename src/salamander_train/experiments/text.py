@@ -6,14 +6,13 @@ never typed in. The likely causes of a difference are likewise listed from recor
 (platform, training budget, preset, protocol, stand-ins).
 """
 
-import dataclasses
 from collections.abc import Sequence
 
 from salamander_train.experiments import analysis
 from salamander_train.experiments.analysis import SeedStat
 from salamander_train.experiments.data import METHODS, Record
 from salamander_train.experiments.paper_values import PAPER_EPISODE_STEPS, PAPER_TRAINING_EPISODES
-from salamander_train.presets import PRESET_DIR, load_preset
+from salamander_train.experiments.record import preset_drift
 
 PAPER_ENV_STEPS = PAPER_TRAINING_EPISODES * PAPER_EPISODE_STEPS
 """The paper's training budget in control steps (Table "para": 100,000 episodes of 300 steps)."""
@@ -141,27 +140,15 @@ def stand_in_notes(records: Sequence[Record]) -> list[str]:
     return notes
 
 
-def _preset_drift(record: Record) -> dict[str, tuple[object, object]]:
-    """{"part.key": (run's value, preset's value now)} for the network and PPO settings in which a
-    record's run differs from the preset it was recorded under, as that preset is today.
-    """
-    path = PRESET_DIR / f"{record.manifest['training']['preset']}.yaml"
-    run = record.config.get("train", {})
-    if not path.is_file() or not run:
-        return {}
-    now = dataclasses.asdict(load_preset(str(path)))
-    return {f"{part}.{k}": (run[part][k], v) for part in ("network", "ppo")
-            for k, v in now[part].items() if k in run.get(part, {}) and run[part][k] != v}
-
-
 def preset_drift_notes(records: Sequence[Record]) -> list[str]:
     """Records trained with a preset that has changed since: which settings, then and now. The
     records keep the preset's name, so without this a reader would take them for today's preset.
     """
     runs: dict[tuple, list[str]] = {}
     for r in records:
-        if drift := _preset_drift(r):
-            key = (r.manifest["training"]["preset"], tuple(sorted(drift.items())))
+        preset = r.manifest["training"]["preset"]
+        if (train := r.config.get("train")) and (drift := preset_drift(train, preset)):
+            key = (preset, tuple(sorted(drift.items())))
             runs.setdefault(key, []).append(f"`{r.path.name}`")
     return [f"{', '.join(names)} trained with the `{preset}` preset as it was then: "
             + "; ".join(f"{k} {then!r} (the preset now: {now!r})" for k, (then, now) in drift)
