@@ -5,8 +5,8 @@ the tests check its recording: (a) gaits 1, 4 and 5 move the body as commanded; 
 phases stay continuous across command switches; (c) invalid commands are rejected and the
 gait goes on; (d) a killed policy node makes the TG ramp to HOLD while the rest keeps
 running, and a restarted one walks again; and the behaviours around them: STAND before the
-first command, STOP, a stale body_pose. The graph runs at
-real_time_factor 3; every duration below is sim time.
+first command, STOP, a stale body_pose (mocap_node stopped with SIGSTOP for 4 s, then continued:
+a stalled mocap stream). The graph runs at real_time_factor 3; every duration below is sim time.
 
 Thresholds come from what the trained policies do in this graph, with a margin of about 2x:
 they check direction and that the gait is a gait, not the policy's exact speed. Measured in
@@ -46,8 +46,8 @@ MAX_DRIFT_RATIO = 0.5  # gait 1: sideways / forward
 MAX_LATERAL_DRIFT_RATIO = 1.0  # gait 4: forward / sideways (it starts with gait 1's momentum)
 MIN_TURN = 1.0  # [rad] clockwise in 20 s, gait 5
 STAND, WALK, HOLD = 0, 1, 2  # PhaseState.MODE_*
-RESTART_SKIP = 1.0  # [s] left out after a node process is restarted (its first messages can be late)
-NO_POSE = 4.0  # [s] of sim time without mocap_node
+RESTART_SKIP = 1.0  # [s] left out after a node process is restarted or continued (late first messages)
+NO_POSE = 4.0  # [s] of sim time with mocap_node stopped (SIGSTOP)
 NO_POSE_SKIP = POSE_TIMEOUT + 1.5  # the timeout, then a policy period, a TG period and DDS: at RTF 3
 # a CPU stall of a node costs 3x its length in sim time, so the hold is checked with margin
 
@@ -118,8 +118,12 @@ def resend_until_walking(client: GraphClient, gait: int, timeout: float = 30.0) 
 
 def kill(proc) -> None:
     """SIGKILL: a crash, no clean shutdown."""
-    os.killpg(proc.popen.pid, signal.SIGKILL)
+    signal_group(proc, signal.SIGKILL)
     proc.popen.wait()
+
+
+def signal_group(proc, sig: int) -> None:
+    os.killpg(proc.popen.pid, sig)
 
 
 def run_scenario(graph: RosGraph, client: GraphClient, wall: dict) -> Scenario:
@@ -142,22 +146,24 @@ def run_scenario(graph: RosGraph, client: GraphClient, wall: dict) -> Scenario:
     t["right"] = (t0, client.wait_sim(SEGMENT))
     t0 = client.send(5)
     t["clockwise"] = (t0, client.wait_sim(SEGMENT))
+    for name in ("right", "clockwise"):  # the switches happen while walking
+        t["switch to " + name] = (t[name][0] - 1.0, t[name][0] + 1.0)
     t0 = client.send(0)  # custom, no translation, no turn: STOP
     t["stop"] = (t0, client.wait_sim(2.0))
     wall["gaits walked"] = round(time.monotonic() - start, 1)
 
     t0 = client.send(1)
     client.wait_sim(2.0)
-    kill(procs["mocap_node"])
+    signal_group(procs["mocap_node"], signal.SIGSTOP)  # a mocap stream that stalls
     t1 = client.now()
     client.wait_sim(NO_POSE)
     t["no pose"] = (t1, client.now())
-    procs["mocap_node"] = start_node(graph, "salamander_mocap", "mocap_node", RTF)
+    signal_group(procs["mocap_node"], signal.SIGCONT)
     client.wait(lambda: client.rec.poses[-1][0] > t["no pose"][1], 30.0, "poses again")
     t_poses = client.now()
-    # The restarted mocap_node is matched by this client and by the policy node one after the
-    # other (discovery on a loaded machine: up to seconds of wall time), so "poses again" here is
-    # not the policy's moment; what a user relies on is that it resumes once it has them.
+    # This client and the policy node get the poses independently (DDS, a loaded machine), so
+    # "poses again" here is not the policy's moment; what a user relies on is that it resumes
+    # once it has them.
     client.wait(lambda: client.rec.states[-1][1] == WALK, 30.0, "walking again once poses are back")
     t["pose back"] = (client.now(), client.wait_sim(5.0))
     wall["resumed after poses [sim s]"] = round(t["pose back"][0] - t_poses, 2)
@@ -174,7 +180,6 @@ def run_scenario(graph: RosGraph, client: GraphClient, wall: dict) -> Scenario:
     wall["done"] = round(time.monotonic() - start, 1)
     logs = {name: p.output() for name, p in procs.items()}
     logs["policy_node_2"] = restarted.output()
-    logs["mocap_node_2"] = procs["mocap_node"].output()
     return Scenario(t, client.rec.array("poses"), client.rec.array("states"),
                     client.rec.array("velocities"), logs, alive, wall)
 
@@ -238,10 +243,8 @@ def test_phases_are_continuous_across_switches(walk):
     print(f"{len(s)} phase states, largest step per TG period {worst:.5f} rad "
           f"(bound {OMEGA_MAX * TG_PERIOD:.5f}); {on_time:.3f} of them 0.02 s apart")
     assert worst <= OMEGA_MAX * TG_PERIOD + 1e-9
-    for name in ("right", "clockwise"):  # the switches happen while walking
-        t0 = walk.t[name][0]
-        around = s[(t > t0 - 1.0) & (t < t0 + 1.0)]
-        assert walking(around), f"not walking through the switch to {name}"
+    for name in ("switch to right", "switch to clockwise"):  # the switches happen while walking
+        assert walking(walk.states_in(name)), walk.not_walking_report(name)
 
 
 def test_invalid_commands_are_rejected_and_the_gait_goes_on(walk):
@@ -271,10 +274,9 @@ def test_stale_body_pose_gives_zero_velocities_then_resumes(walk):
     # Logged once per stale episode, not per tick (a CPU stall of mocap_node can add an episode).
     assert log.count("stale inputs") == log.count("fresh again: stacks reset, resuming"), log
     # Resumed (the scenario waited for it, up to 30 s) and walks on from then. The first second
-    # is left out as for a restarted policy node (test_d): the mocap_node process is seconds
-    # old, a new process's first messages can be late (lazy first-message work), and the 0.5 s
-    # pose timeout is 0.17 s of wall time at RTF 3: a real stale episode, answered with a hold.
-    # (A hypothesis for a rare failure; on failure the report below says what happened.)
+    # is left out as after a restarted policy node (test_d): a process that was stopped is
+    # scheduled back in, and the 0.5 s pose timeout is 0.17 s of wall time at RTF 3: a late first
+    # pose is a real stale episode, answered with a hold. On failure the report says what happened.
     back = walk.states_in("pose back", skip=RESTART_SKIP)
     assert walking(back), walk.not_walking_report("pose back", skip=RESTART_SKIP)
 
