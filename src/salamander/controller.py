@@ -26,6 +26,7 @@ from salamander.coverage import phase_coverage
 from salamander.observation import observation
 from salamander.phase import action_to_phase_velocity, integrate_phase
 from salamander.stacks import PhaseStack, PoseStack
+from salamander.state import copy_arrays, restore_arrays
 from salamander.tg import joint_targets
 
 
@@ -107,3 +108,15 @@ class PhaseController:
     def start_targets(self) -> np.ndarray:
         """Joint targets of the current phases (the posture an episode starts in)."""
         return joint_targets(self.phase)
+
+    _ARRAYS = ("command", "phase", "omega", "_coverage")
+
+    def state_dict(self) -> dict:
+        """Everything `act`, `record` and `observe` read: a restored controller goes on alike."""
+        return {**copy_arrays(self, self._ARRAYS), "poses": self.poses.state_dict(),
+                "phases": self.phases.state_dict()}
+
+    def load_state_dict(self, state: dict, where: str = "controller") -> None:
+        restore_arrays(self, state, self._ARRAYS, where)
+        self.poses.load_state_dict(state["poses"], f"{where}.poses")
+        self.phases.load_state_dict(state["phases"], f"{where}.phases")

@@ -10,6 +10,7 @@ import numpy as np
 from salamander import symmetry
 from salamander.constants import CTRL_DT, NUM_JOINTS, NUM_LEGS, STACK_LENGTH, TG_AMPLITUDE
 from salamander.stacks import PoseStack
+from salamander.state import copy_arrays, restore_arrays
 from salamander.tg import joint_targets, rest_posture
 
 
@@ -73,6 +74,16 @@ class JointController:
     def start_targets(self) -> np.ndarray:
         """Joint targets of the current actions (the posture an episode starts in)."""
         return rest_posture() + self.action_scale * self.action
+
+    _ARRAYS = ("command", "action", "prev_action")
+
+    def state_dict(self) -> dict:
+        """Everything `act`, `record` and `observe` read: a restored controller goes on alike."""
+        return {**copy_arrays(self, self._ARRAYS), "poses": self.poses.state_dict()}
+
+    def load_state_dict(self, state: dict, where: str = "controller") -> None:
+        restore_arrays(self, state, self._ARRAYS, where)
+        self.poses.load_state_dict(state["poses"], f"{where}.poses")
 
     def smoothness(self) -> np.ndarray:
         """||a_t - a_{t-1}||^2, the action-smoothing term the paper adds to this baseline."""

@@ -20,6 +20,7 @@ from salamander.reward import TERMS, RewardConfig, reward_terms, total_reward, w
 from salamander.robot import Robot, RobotConfig
 from salamander.sampler import EpisodeSampler
 from salamander.sim import BatchSim
+from salamander.state import StateError, checked, restore_arrays
 
 
 @dataclass(frozen=True)
@@ -138,6 +139,43 @@ class SalamanderEnv(VecEnv):
             self.episode_length_buf[torch.as_tensor(ids)] = 0
         return (self._obs(), torch.as_tensor(reward, dtype=torch.float32),
                 torch.as_tensor(done, dtype=torch.long), extras)
+
+    def state_dict(self) -> dict:
+        """The whole state the next `step` reads, as numpy arrays and plain data: physics,
+        controller, episode sampler and its random generator, gaits, episode clocks and sums.
+        An env restored from it (`load_state_dict`) steps bit for bit as this one would.
+        """
+        return {"sim": self.sim.state(), "controller": self.controller.state_dict(),
+                "sampler": self.sampler.state_dict(), "rng": self.rng.bit_generator.state,
+                "gait": self.gait.copy(), "episode_length": self.episode_length_buf.numpy().copy(),
+                "episode_sums": {k: v.copy() for k, v in self._episode_sums.items()}}
+
+    def load_state_dict(self, state: dict) -> None:
+        """Restore `state_dict()`'s output into an env of the same settings. A state of another
+        number of robots, action space or stack length raises StateError naming the entry, and
+        leaves this env as it was.
+        """
+        before = self.state_dict()
+        try:
+            self._set_state(state)
+        except KeyError as err:
+            self._set_state(before)
+            raise StateError(f"env: {err.args[0]!r} missing from the saved state") from None
+        except (ValueError, TypeError):  # StateError, or a random generator state it refuses
+            self._set_state(before)
+            raise
+
+    def _set_state(self, state: dict) -> None:
+        sums = {k: checked(v, state["episode_sums"].get(k), f"env.episode_sums.{k}")
+                for k, v in self._episode_sums.items()}
+        length = checked(self.episode_length_buf.numpy(), state["episode_length"], "env.episode_length")
+        self.sim.set_state(state["sim"])
+        self.controller.load_state_dict(state["controller"])
+        self.sampler.load_state_dict(state["sampler"])
+        restore_arrays(self, state, ("gait",), "env")
+        self.rng.bit_generator.state = state["rng"]
+        self._episode_sums = sums
+        self.episode_length_buf = torch.from_numpy(length)
 
     def close(self) -> None:
         self.sim.close()

@@ -6,6 +6,7 @@ import numpy as np
 
 from salamander.constants import NUM_PHASES
 from salamander.gaits import CATEGORIES, COMMAND_TABLE, GAITS
+from salamander.state import copy_arrays, restore_arrays
 
 _GAITS_BY_CATEGORY = [np.array([g.number for g in GAITS if g.category == c]) for c in CATEGORIES]
 
@@ -35,3 +36,10 @@ class EpisodeSampler:
                 gait[k] = self.rng.choice(members)
                 self.cursor[i] += 1
         return phase, gait, COMMAND_TABLE[gait - 1]
+
+    def state_dict(self) -> dict:
+        """The category orders and cursors; the random generator's state is its owner's to save."""
+        return copy_arrays(self, ("order", "cursor"))
+
+    def load_state_dict(self, state: dict, where: str = "sampler") -> None:
+        restore_arrays(self, state, ("order", "cursor"), where)

@@ -10,6 +10,9 @@ import mujoco
 import numpy as np
 
 from salamander.robot import Robot
+from salamander.state import StateError
+
+_STATE = mujoco.mjtState.mjSTATE_INTEGRATION  # all that mj_step reads, warm start included
 
 
 class BatchSim:
@@ -68,6 +71,30 @@ class BatchSim:
         """Make every robot's MjData a copy of `other`'s (same model and number of robots)."""
         for dst, src in zip(self.data, other.data, strict=True):
             mujoco.mj_copyData(dst, self.model, src)
+
+    def state(self) -> np.ndarray:
+        """(num, k) MuJoCo integration state of every robot: physics restored from it steps bit
+        for bit as the original would have (the contacts and other derived quantities are
+        recomputed from it by every step).
+        """
+        size = mujoco.mj_stateSize(self.model, _STATE)
+        out = np.empty((self.num, size))
+        for i, d in enumerate(self.data):
+            mujoco.mj_getState(self.model, d, out[i], _STATE)
+        return out
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Restore what `state` returned (same model and number of robots), girdles included."""
+        state = np.asarray(state, dtype=float)
+        want = (self.num, mujoco.mj_stateSize(self.model, _STATE))
+        if state.shape != want:
+            raise StateError(f"sim: saved state shape {state.shape}, this one {want}")
+        robot = self.robot
+        for i, d in enumerate(self.data):
+            mujoco.mj_setState(self.model, d, state[i], _STATE)
+            mujoco.mj_kinematics(self.model, d)
+            self.front[i] = d.xpos[robot.front_girdle]
+            self.hind[i] = d.xpos[robot.hind_girdle]
 
     def reset(self, ids: np.ndarray, joint_pos: np.ndarray, height: float, settle_steps: int,
               yaw: np.ndarray | None = None) -> None:

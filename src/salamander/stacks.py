@@ -8,6 +8,7 @@ import numpy as np
 
 from salamander.constants import NUM_PHASES, STACK_LENGTH
 from salamander.pose import pose_change, wrap_angle
+from salamander.state import copy_arrays, restore_arrays
 
 
 class RingStack:
@@ -37,6 +38,12 @@ class RingStack:
     def values(self) -> np.ndarray:
         """All entries, unordered (num, length, width): enough for order-free statistics."""
         return self.data
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        return copy_arrays(self, ("data", "head"))
+
+    def load_state_dict(self, state: dict, where: str = "stack") -> None:
+        restore_arrays(self, state, ("data", "head"), where)
 
 
 class PoseStack(RingStack):

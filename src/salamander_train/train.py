@@ -21,6 +21,7 @@ from salamander import config
 from salamander.env import SalamanderEnv
 from salamander.policy_io import PolicyFileError, load_checkpoint
 from salamander.robot import RobotConfig, load_robot_config
+from salamander.state import StateError
 from salamander_train.cli import UsageError
 from salamander_train.distributed import (
     DataParallelRunner,
@@ -36,6 +37,7 @@ from salamander_train.distributed import (
 )
 from salamander_train.presets import VALUE_NETWORKS, TrainConfig
 from salamander_train.provenance import code_commit, code_dirty
+from salamander_train.resume import ResumePoint, restore, saved_resume_state
 
 
 def runner_config(cfg: TrainConfig) -> dict:
@@ -209,8 +211,8 @@ def _raise_interrupt(signum, frame) -> None:
     raise KeyboardInterrupt
 
 
-def _learn(runner: OnPolicyRunner, progress: _Progress, start: int, remaining: int, fresh: bool,
-           run_dir: Path, world: World) -> bool:
+def _learn(runner: OnPolicyRunner, resume_point: ResumePoint, progress: _Progress, remaining: int,
+           fresh: bool, run_dir: Path, world: World) -> bool:
     """Run the updates; returns whether Ctrl-C or SIGTERM stopped them. A stopped run keeps what
     it learned: rank 0 saves the last completed update, which --resume goes on from.
     """
@@ -219,9 +221,8 @@ def _learn(runner: OnPolicyRunner, progress: _Progress, start: int, remaining: i
         if remaining:
             runner.learn(remaining, init_at_random_ep_len=fresh)
     except KeyboardInterrupt:
-        if world.main and progress.bar.n > start:  # the bar counts completed iterations
-            runner.current_learning_iteration = progress.bar.n - 1
-            runner.save(str(run_dir / f"model_{progress.bar.n - 1}.pt"))
+        if world.main:
+            resume_point.save_last(run_dir)
         return True
     finally:
         signal.signal(signal.SIGTERM, previous)
@@ -230,16 +231,32 @@ def _learn(runner: OnPolicyRunner, progress: _Progress, start: int, remaining: i
 
 
 def _start_runner(cfg: TrainConfig, env: SalamanderEnv, run_dir: Path, device: str,
-                  ckpt: dict | None, checkpoint: Path | None) -> tuple[OnPolicyRunner, int]:
-    """The runner, restored from the checkpoint or freshly initialised, and its first iteration."""
+                  ckpt: dict | None, checkpoint: Path | None, world: World
+                  ) -> tuple[OnPolicyRunner, ResumePoint, int, str]:
+    """The runner, restored from the checkpoint or freshly initialised, the resume point that
+    captures it, its first iteration, and how it started: "new", "exact" (the checkpoint's env
+    and generator state restored: the run goes on bit for bit) or "fresh episodes" (a checkpoint
+    without that state, or data-parallel).
+    """
     runner = DataParallelRunner(env, runner_config(cfg), log_dir=str(run_dir), device=device)
+    resume_point = ResumePoint(runner, env, with_env=not world.distributed)
     if ckpt is None:
         _zero_output_bias(runner)
-        return runner, 0
+        return runner, resume_point, 0, "new"
     restore_runner(runner, ckpt, checkpoint)
     start = runner.current_learning_iteration + 1
     runner.current_learning_iteration = start
-    return runner, start
+    state = saved_resume_state(ckpt)
+    if state is None or world.distributed:
+        why = "data-parallel run" if world.distributed else "the checkpoint holds no env state"
+        print(f"train --resume: {why}; the envs start new episodes, so the run goes on close to, "
+              "not exactly as, an uninterrupted one", file=sys.stderr)
+        return runner, resume_point, start, "fresh episodes"
+    try:
+        restore(runner, env, state)
+    except StateError as err:
+        raise PolicyFileError(f"{checkpoint}: its env state does not fit this run ({err})") from None
+    return runner, resume_point, start, "exact"
 
 
 def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
@@ -275,7 +292,8 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         env = SalamanderEnv(env_cfg, robot_cfg, seed=own_seed)
         log_path = run_dir / "train.log" if world.main else os.devnull
         with open(log_path, "a") as log_file, contextlib.redirect_stdout(log_file):
-            runner, start = _start_runner(cfg, env, run_dir, device, ckpt, checkpoint)
+            runner, resume_point, start, how = _start_runner(cfg, env, run_dir, device, ckpt,
+                                                             checkpoint, world)
             total = iterations if iterations is not None else cfg.runner.max_iterations
             steps_per_it = cfg.env.num_envs * cfg.runner.num_steps_per_env
             DigestLog(runner, world).write("start", start)
@@ -283,8 +301,8 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
             t0 = time.time()
             started_at = datetime.now(UTC).isoformat(timespec="seconds")
             commit, dirty = code_commit(), code_dirty()  # the code this session starts with
-            interrupted = _learn(runner, progress, start, max(total - start, 0), checkpoint is None,
-                                 run_dir, world)
+            interrupted = _learn(runner, resume_point, progress, max(total - start, 0),
+                                 checkpoint is None, run_dir, world)
         if not interrupted:
             barrier(world)  # rank 0 has saved the final checkpoint
     elapsed = time.time() - t0
@@ -294,7 +312,7 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         summary = {"iterations": progress.bar.n, "interrupted": interrupted,
                    "env_steps_this_session": done * steps_per_it,
                    "wall_clock_s_this_session": round(elapsed, 1), "checkpoint": final.name,
-                   "started_at": started_at, "preset": preset, "code_commit": commit,
+                   "started_at": started_at, "start": how, "preset": preset, "code_commit": commit,
                    "code_dirty": dirty}
         if world.distributed:
             summary["world_size"] = world.size

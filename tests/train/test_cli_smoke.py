@@ -1,7 +1,9 @@
 """The offline CLI end to end on a tiny run: train, resume, export, and parity with the runner."""
 
 import dataclasses
+import json
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,15 +28,51 @@ def test_train_writes_checkpoint_config_and_logs(smoke_run):
     assert any(smoke_run.glob("events.out.tfevents.*"))
 
 
-def test_resume_continues_the_iteration_count(smoke_run, tmp_path):
+TINY = ("--preset", "cpu", "--num-envs", "4", "--steps-per-env", "8")
+"""The smoke run's settings (conftest.py)."""
+
+
+def _same_training_state(a: Path, b: Path) -> bool:
+    """Two checkpoints with bit-identical networks and optimizer state."""
+    ca, cb = load_checkpoint(a), load_checkpoint(b)
+    nets = all(torch.equal(ca[n][k], cb[n][k]) for n in ("actor_state_dict", "critic_state_dict")
+               for k in ca[n])
+    adam = [s["exp_avg_sq"] for s in ca["optimizer_state_dict"]["state"].values()]
+    adam_b = [s["exp_avg_sq"] for s in cb["optimizer_state_dict"]["state"].values()]
+    return nets and all(torch.equal(x, y) for x, y in zip(adam, adam_b, strict=True))
+
+
+def _sessions(run: Path) -> list[dict]:
+    return [json.loads(line) for line in (run / "sessions.jsonl").read_text().splitlines()]
+
+
+def test_a_resumed_run_is_the_uninterrupted_run_bit_for_bit(smoke_run, tmp_path):
     run = tmp_path / "run"
     shutil.copytree(smoke_run, run)
     before = load_checkpoint(latest_checkpoint(run))["iter"]
-    r = cli("train", "--preset", "cpu", "--iterations", "4", "--num-envs", "4", "--steps-per-env", "8",
-            "--run-dir", str(run), "--resume")
+    r = cli("train", *TINY, "--iterations", "4", "--run-dir", str(run), "--resume")
     assert r.returncode == 0, r.stderr[-2000:]
-    after = load_checkpoint(latest_checkpoint(run))["iter"]
-    assert after == 3 and after > before
+    after = latest_checkpoint(run)
+    assert load_checkpoint(after)["iter"] == 3 and before == 1
+    assert [s["start"] for s in _sessions(run)] == ["new", "exact"]
+    whole = tmp_path / "whole"
+    r = cli("train", *TINY, "--iterations", "4", "--run-dir", str(whole))
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert _same_training_state(after, latest_checkpoint(whole))
+
+
+def test_a_checkpoint_without_env_state_resumes_with_new_episodes_and_says_so(smoke_run, tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(smoke_run, run)
+    ckpt_path = latest_checkpoint(run)
+    ckpt = load_checkpoint(ckpt_path)
+    ckpt["infos"] = None  # as rsl-rl alone saves it
+    torch.save(ckpt, ckpt_path)
+    r = cli("train", *TINY, "--iterations", "3", "--run-dir", str(run), "--resume")
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "the checkpoint holds no env state; the envs start new episodes" in r.stderr
+    assert _sessions(run)[-1]["start"] == "fresh episodes"
+    assert load_checkpoint(latest_checkpoint(run))["iter"] == 2
 
 
 def test_export_is_loadable(smoke_policy, smoke_checkpoint):
@@ -66,16 +104,18 @@ def test_exported_policy_matches_the_runner(runner_policy, smoke_policy, smoke_c
     np.testing.assert_allclose(load_any(smoke_checkpoint)(obs), want, rtol=0, atol=1e-6)
 
 
-def test_sigterm_saves_a_checkpoint_that_resume_continues(tmp_path):
-    """A killed run (SIGTERM, as a job scheduler sends) keeps its last completed iteration."""
+def test_sigterm_saves_a_checkpoint_that_resume_continues_exactly(tmp_path):
+    """A killed run (SIGTERM, as a job scheduler sends, in the middle of a rollout) keeps its last
+    completed update, and a resume from it trains what the uninterrupted run trains.
+    """
     import signal
     import subprocess
     import sys
     import time
 
     run = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "salamander_train", "train", "--preset", "cpu", "--iterations", "500",
-           "--num-envs", "4", "--steps-per-env", "8", "--run-dir", str(run)]
+    cmd = [sys.executable, "-m", "salamander_train", "train", *TINY, "--iterations", "500",
+           "--run-dir", str(run)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
     while not (run / "model_0.pt").exists() and time.time() < deadline:  # first save: iteration 0
@@ -86,10 +126,15 @@ def test_sigterm_saves_a_checkpoint_that_resume_continues(tmp_path):
     assert proc.returncode == 0
     saved = sorted(int(p.stem.split("_")[1]) for p in run.glob("model_*.pt"))
     assert saved[-1] > 0, saved
-    import json
-
-    session = json.loads((run / "sessions.jsonl").read_text().splitlines()[-1])
+    session = _sessions(run)[-1]
     assert session["interrupted"] and session["iterations"] == saved[-1] + 1
+    total = str(saved[-1] + 3)
+    r = cli("train", *TINY, "--iterations", total, "--run-dir", str(run), "--resume")
+    assert r.returncode == 0, r.stderr[-2000:]
+    whole = tmp_path / "whole"
+    r = cli("train", *TINY, "--iterations", total, "--run-dir", str(whole))
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert _same_training_state(latest_checkpoint(run), latest_checkpoint(whole))
 
 
 def test_a_seeds_run_does_not_depend_on_the_machines_thread_default(tmp_path):
