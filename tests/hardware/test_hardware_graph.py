@@ -151,13 +151,20 @@ EMULATOR_COMM_FAILURES = 25  # 0.5 s at 50 Hz, the joint_targets watchdog's time
 # stopped and the robot stood while the node walked). The longest period the servo allows; the
 # expiry itself is tested in test_dynamixel_bus.py and test_safety.py.
 EMULATOR_BUS_WATCHDOG_20MS = 127  # 2.54 s
+# The nodes start together, four Python processes on two cores, while dynamixel_node pings the
+# servos: the emulator's thread can then stay unscheduled for longer than three tries of ~35 ms
+# (seen: IDs 1-3 missing, configure failed). The most retries the node allows, for the emulator
+# only; a missing servo is tested in test_dynamixel_faults.py with the shipped retries.
+EMULATOR_COMM_RETRIES = 10
 
 
 def start_nodes(graph, serial_port: str, qtm_port: int) -> dict:
     """The hardware setup's nodes (salamander_bringup.graph) with config/hardware.yaml; the lab's
-    addresses overridden, and the bus failure and Bus Watchdog tolerances for the in-process emulator."""
+    addresses overridden, and the bus retry, failure and Bus Watchdog tolerances for the in-process
+    emulator."""
     params = {
         "dynamixel_node": {"port": serial_port, "autostart": True, "max_comm_failures": EMULATOR_COMM_FAILURES,
+                           "max_comm_retries": EMULATOR_COMM_RETRIES,
                            "bus_watchdog_20ms": EMULATOR_BUS_WATCHDOG_20MS},
         "mocap_node": {"qualisys_host": "127.0.0.1", "qualisys_port": qtm_port},
         "policy_node": {"policy": str(POLICY)},
