@@ -168,9 +168,13 @@ def test_nothing_is_lost_and_rates_by_header_stamp_match_the_graph(recorded):
         measured = span_rate(stamps)
         assert lowest * rate <= measured <= 1.05 * rate, f"{name}: {measured:.1f} Hz ({len(stamps)} stamps)"
     # sim_node publishes the clock once per timer tick that advanced the sim (one or more 0.01 s
-    # slices): steady, if less often than 100 Hz when the machine lags
+    # slices): steady, if less often than 100 Hz when the machine lags; each tick once, and in order
+    # once the recorder is matched (while it matches, DDS can deliver the first few out of order:
+    # seen once, 0.03 s before 0.01 s and 0.02 s)
     clock = np.array([pub for _, pub, _, _ in recorded.messages[f"{NAMESPACE}/clock"]]) * 1e-9
-    assert np.all(np.diff(clock) > 0) and len(clock) >= (clock[-1] - clock[0]) * 20
+    assert len(np.unique(clock)) == len(clock) and len(clock) >= (clock.max() - clock.min()) * 20
+    walking = clock[(clock >= t0) & (clock <= t1)]
+    assert len(walking) and np.all(np.diff(walking) > 0)
 
 
 def test_stamps_log_time_on_the_sim_clock_publish_time_from_the_header(recorded):
