@@ -14,8 +14,11 @@ does (older checkpoints).
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import os
 from collections import deque
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +50,20 @@ def _arrays(value: object) -> object:
     return value
 
 
+@contextlib.contextmanager
+def _replaced_whole(path: Path) -> Iterator[Path]:
+    """A partial file to write, moved onto `path` once written: a run killed while it saves
+    (a job's time limit, a session's end) leaves the previous checkpoints as they were and no
+    truncated `model_*.pt` for `--resume` to pick.
+    """
+    partial = path.with_name(path.name + ".partial")
+    try:
+        yield partial
+        os.replace(partial, path)
+    finally:
+        partial.unlink(missing_ok=True)
+
+
 class ResumePoint:
     """Captures the run after each completed update and hands the capture to each checkpoint.
 
@@ -67,7 +84,8 @@ class ResumePoint:
 
         def save_with_state(path: str, infos: dict | None = None) -> None:
             extra = {} if self.state is None else {RESUME_KEY: self.state}
-            save(path, infos={**(infos or {}), **extra})
+            with _replaced_whole(Path(path)) as partial:
+                save(str(partial), infos={**(infos or {}), **extra})
 
         runner.logger.log, runner.save = log_and_capture, save_with_state
 
@@ -87,7 +105,8 @@ class ResumePoint:
             return None
         path = run_dir / f"model_{self.iteration}.pt"
         infos = {} if self.state is None else {RESUME_KEY: self.state}
-        torch.save({**self.training, "iter": self.iteration, "infos": infos}, path)
+        with _replaced_whole(path) as partial:
+            torch.save({**self.training, "iter": self.iteration, "infos": infos}, partial)
         return path
 
 

@@ -152,3 +152,25 @@ def test_a_seeds_run_does_not_depend_on_the_machines_thread_default(tmp_path):
         assert r.returncode == 0, r.stderr[-2000:]
         params.append(load_checkpoint(latest_checkpoint(run))["actor_state_dict"])
     assert all(torch.equal(params[0][k], params[1][k]) for k in params[0])
+
+
+def test_a_save_that_fails_midway_leaves_no_checkpoint_behind(tmp_path, monkeypatch):
+    """A run killed while it writes a checkpoint must not leave a truncated model_*.pt that
+    --resume would pick as the latest.
+    """
+    from salamander_train import resume
+
+    def write_half_then_die(obj, path):
+        Path(path).write_bytes(b"PK\x03\x04 half a zip")
+        raise KeyboardInterrupt
+
+    point = resume.ResumePoint.__new__(resume.ResumePoint)
+    point.iteration, point.training, point.state = 7, {"actor_state_dict": {}}, None
+    monkeypatch.setattr(resume.torch, "save", write_half_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        point.save_last(tmp_path)
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.undo()
+    assert point.save_last(tmp_path) == tmp_path / "model_7.pt"
+    assert load_checkpoint(tmp_path / "model_7.pt")["iter"] == 7
+    assert [p.name for p in tmp_path.iterdir()] == ["model_7.pt"]
