@@ -1,6 +1,6 @@
 """What a checkpoint holds beyond rsl-rl's networks and optimizer, so `train --resume` goes on bit
-for bit as the uninterrupted run would have: a run of many hours can span several sessions and
-still be the output of one `train` command.
+for bit as the uninterrupted run would have: a run of many hours can be trained in several
+`train` sessions (sessions.jsonl) and still be the output of one `train` command.
 
 At the end of every completed update (rsl-rl's log call, after the update and before its save)
 the env's state, torch's random generator and the episode statistics of rsl-rl's logger are
@@ -53,8 +53,8 @@ def _arrays(value: object) -> object:
 @contextlib.contextmanager
 def _replaced_whole(path: Path) -> Iterator[Path]:
     """A partial file to write, moved onto `path` once written: a run killed while it saves
-    (a job's time limit, a session's end) leaves the previous checkpoints as they were and no
-    truncated `model_*.pt` for `--resume` to pick.
+    (a scheduler's time limit, a machine going down) leaves the previous checkpoints as they were
+    and no truncated `model_*.pt` for `--resume` to pick.
     """
     partial = path.with_name(path.name + ".partial")
     try:
