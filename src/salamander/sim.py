@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 
 from salamander.robot import Robot
-from salamander.state import StateError
+from salamander.state import checked
 
 _STATE = mujoco.mjtState.mjSTATE_INTEGRATION  # all that mj_step reads, warm start included
 
@@ -40,14 +40,12 @@ class BatchSim:
             list(self._pool.map(fn, chunks))
 
     def _step_chunk(self, ids) -> None:
-        m, n, fg, hg = self.model, self.n_substeps, self.robot.front_girdle, self.robot.hind_girdle
+        m, n = self.model, self.n_substeps
         for i in ids:
             d = self.data[i]
             d.ctrl[:] = self._ctrl[i]
             mujoco.mj_step(m, d, nstep=n)
-            mujoco.mj_kinematics(m, d)
-            self.front[i] = d.xpos[fg]
-            self.hind[i] = d.xpos[hg]
+            self._read_girdles(i)
 
     def step(self, ctrl: np.ndarray) -> None:
         """Hold joint targets `ctrl` (num, 15) for one control period on every robot."""
@@ -85,16 +83,17 @@ class BatchSim:
 
     def set_state(self, state: np.ndarray) -> None:
         """Restore what `state` returned (same model and number of robots), girdles included."""
-        state = np.asarray(state, dtype=float)
-        want = (self.num, mujoco.mj_stateSize(self.model, _STATE))
-        if state.shape != want:
-            raise StateError(f"sim: saved state shape {state.shape}, this one {want}")
-        robot = self.robot
+        state = checked(np.empty((self.num, mujoco.mj_stateSize(self.model, _STATE))), state, "sim")
         for i, d in enumerate(self.data):
             mujoco.mj_setState(self.model, d, state[i], _STATE)
-            mujoco.mj_kinematics(self.model, d)
-            self.front[i] = d.xpos[robot.front_girdle]
-            self.hind[i] = d.xpos[robot.hind_girdle]
+            self._read_girdles(i)
+
+    def _read_girdles(self, i: int) -> None:
+        """Robot `i`'s girdle positions from its current qpos (what the mocap would see)."""
+        d = self.data[i]
+        mujoco.mj_kinematics(self.model, d)
+        self.front[i] = d.xpos[self.robot.front_girdle]
+        self.hind[i] = d.xpos[self.robot.hind_girdle]
 
     def reset(self, ids: np.ndarray, joint_pos: np.ndarray, height: float, settle_steps: int,
               yaw: np.ndarray | None = None) -> None:
@@ -116,9 +115,7 @@ class BatchSim:
                 d.qpos[robot.qpos_adr] = joint_pos[k]
                 d.ctrl[:] = joint_pos[k]
                 mujoco.mj_step(m, d, nstep=settle_steps)
-                mujoco.mj_kinematics(m, d)
-                self.front[i] = d.xpos[robot.front_girdle]
-                self.hind[i] = d.xpos[robot.hind_girdle]
+                self._read_girdles(i)
 
         self._run(chunk, self._chunks)
 
