@@ -1,13 +1,14 @@
 # The paper's method (config/train/paper.yaml) scaled to a machine with two CPU cores: the same
 # observation, actions, action distribution, reward (alpha..delta and w_1..w_6 of the paper's
 # table for the whole run) and symmetry augmentation; a smaller batch, network and epoch count
-# so that one run fits in about 1.5 h. docs/TRAINING.md explains each choice and what it costs.
+# so that one run fits in about 2.5 h. docs/TRAINING.md explains each choice and what it costs.
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: an update of 42,000 transitions with 20 epochs takes minutes on 2 cores, and many small updates learn faster per wall-clock second"
   network: "[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update cost"
   epochs: "5 epochs instead of 20, matching the 13x smaller batch (rsl-rl's default)"
   value_network: "separate actor and critic MLPs (rsl-rl's default) instead of the paper's shared backbone: with a shared backbone none of seeds 0-3 swept every leg in 250 updates, with separate networks two did (docs/TRAINING.md)"
-  iterations: "2,301 updates (7.4 M control steps) instead of 100,000 episodes (30 M steps): what two CPU cores give in about 1.5 h"
+  learning_rate: "3e-4 instead of 1e-3: the paper's rate goes with batches 13 times larger; scaled by the square root of the batch it is 2.8e-4, and with it five of six seeds sweep every leg on forward against two with 1e-3"
+  iterations: "4,001 updates (12.8 M control steps) instead of 100,000 episodes (30 M steps): with 3e-4 the lateral, diagonal and oblique gaits reach their headings after about 3,000 updates"
 env:
   num_envs: 64
   threads: 2
@@ -27,12 +28,12 @@ ppo:
   lam: 0.95
   value_loss_coef: 1.0
   entropy_coef: 0.01
-  learning_rate: 1.0e-3
+  learning_rate: 3.0e-4
   max_grad_norm: 1.0
   schedule: fixed
   desired_kl: 0.01
 runner:
   num_steps_per_env: 50
-  max_iterations: 2301
+  max_iterations: 4001
   save_interval: 50
 augmentation: true
