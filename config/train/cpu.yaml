@@ -1,7 +1,7 @@
 # The paper's method (config/train/paper.yaml) scaled to a machine with two CPU cores: the same
 # observation, actions, action distribution, reward (alpha..delta and w_1..w_6 of the paper's
 # table for the whole run) and symmetry augmentation; a smaller batch, network and epoch count
-# so that one run fits in about 2.5 h. docs/TRAINING.md explains each choice and what it costs.
+# so that one run fits in 3-4 h on two cores. docs/TRAINING.md explains each choice and what it costs.
 notes:
   batch: "64 envs x 50 steps = 3,200 transitions per update instead of 42,000: an update of 42,000 transitions with 20 epochs takes minutes on 2 cores, and many small updates learn faster per wall-clock second"
   network: "[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update cost"
