@@ -97,3 +97,29 @@ def quality_block(results: list[tuple[Command, dict]]) -> dict:
     failed = [g["gait"] for g in per_gait if not g["passed"]]
     return {"passed": bool(per_gait) and not failed, "failed_gaits": failed,
             "criteria": QUALITY_CRITERIA, "gaits": per_gait}
+
+
+def bar_summary(doc: dict) -> dict:
+    """One line's worth of an `eval` JSON (`doc`): how many gaits pass, how close the worst
+    ones are to the bar, and the gait-quality extremes; what picking a checkpoint needs.
+    """
+    success, quality = doc["success"], doc["success"]["gait_quality"]
+    entries = {g["gait"]: g for g in doc["gaits"]}
+    deviations = [_mean(entries[g["gait"]], "deviation_angle_deg") for g in success["gaits"]
+                  if "deviation_angle" in g["checks"]]
+    coverage = {n: [v["mean"] for v in e["leg_coverage"].values()]
+                for n, e in entries.items() if e.get("leg_coverage") is not None}
+    sweep = [n for n in SWEEP_GAITS if n in coverage]
+    return {
+        "meets_bar": success["meets_bar"],
+        "gaits_passed": sum(g["passed"] for g in success["gaits"]),
+        "gaits_judged": len(success["gaits"]),
+        "failed_gaits": success["failed_gaits"],
+        "quality_met": quality["passed"],
+        "quality_failed_gaits": quality["failed_gaits"],
+        "max_deviation_angle_deg": max(deviations, default=None),
+        "min_mean_leg_coverage": min((sum(c) / len(c) for c in coverage.values()), default=None),
+        "sweep_min_leg_coverage": min((min(coverage[n]) for n in sweep), default=None),
+        "sweep_max_reversals_per_s": max((max(v["mean"] for v in entries[n]["leg_reversals_per_s"].values())
+                                          for n in sweep), default=None),
+    }

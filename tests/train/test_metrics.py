@@ -8,7 +8,7 @@ import pytest
 from salamander_train import metrics
 from salamander_train.evaluate import summarize
 from salamander_train.rollout import Command, Rollouts
-from salamander_train.success import gait_checks, quality_checks, success_block
+from salamander_train.success import bar_summary, gait_checks, quality_checks, success_block
 
 
 def _pose(*rows):
@@ -221,3 +221,18 @@ def test_gait_quality_skips_joint_space_policies():
     entry = {**_entry(angle=1.0, speed=0.1), "leg_coverage": None, "leg_reversals_per_s": None}
     assert quality_checks(Command.from_gait(1), entry) is None
     assert success_block([(Command.from_gait(1), entry)])["gait_quality"]["passed"] is False  # nothing checked
+
+
+def test_bar_summary_of_a_screen_line():
+    """Gait 1 sweeps, gait 3 walks 12 deg off on two legs, gait 5 turns: one heading and one
+    gait-quality failure, the worst deviation 12 deg, the lowest mean coverage (0.1 + 0.1 + 0.9
+    + 0.9) / 4 = 0.5."""
+    rows = {1: (_entry(angle=4.0, speed=0.1), (0.98, 0.95, 0.97, 0.96), (0.0, 0.1, 0.0, 0.05)),
+            3: (_entry(angle=12.0, speed=0.03), (0.1, 0.1, 0.9, 0.9), (0.4, 0.4, 0.0, 0.0)),
+            5: (_entry(dist=0.1, yaw=-0.2), (0.9, 0.9, 0.9, 0.9), (0.0, 0.0, 0.0, 0.0))}
+    results = [(Command.from_gait(n), {**e, **_quality(c, r)}) for n, (e, c, r) in rows.items()]
+    doc = {"gaits": [{"gait": c.gait, **e} for c, e in results], "success": success_block(results)}
+    assert bar_summary(doc) == {
+        "meets_bar": False, "gaits_passed": 2, "gaits_judged": 3, "failed_gaits": [3],
+        "quality_met": False, "quality_failed_gaits": [3], "max_deviation_angle_deg": 12.0,
+        "min_mean_leg_coverage": 0.5, "sweep_min_leg_coverage": 0.95, "sweep_max_reversals_per_s": 0.1}
