@@ -1,4 +1,4 @@
-"""(e) Parity with training: the sim graph and SalamanderEnv, same start, same command.
+"""Parity with training: the sim graph and SalamanderEnv, same start, same command.
 
 Both start from the state the sim node starts in (rest posture settled at the origin; the
 TG's initial phases from config/sim.yaml) and get gait 1. The graph runs at real time

@@ -1,4 +1,4 @@
-"""(f) Property test: tg_node's joint targets never leave their limits.
+"""Property test: tg_node's joint targets never leave their limits.
 
 tg_node computes every target with the core's PhaseGenerator (integration, STAND / WALK /
 HOLD, ramp) and `limit_targets`, with the envelope of config/robot.yaml; this drives that
