@@ -11,7 +11,6 @@ so a screen stopped halfway goes on where it stopped. The bar: src/salamander_tr
 
 import argparse
 import json
-import re
 import sys
 from pathlib import Path
 
@@ -20,14 +19,12 @@ from salamander_train.evaluate import evaluate, rounded
 from salamander_train.files import atomic_write_text
 from salamander_train.rollout import Command
 from salamander_train.success import bar_summary
-
-_CKPT = re.compile(r"model_(\d+)\.pt$")
+from salamander_train.train import run_checkpoints
 
 
 def checkpoints(run_dir: Path, first: int, last: int | None, every: int) -> list[tuple[int, Path]]:
     """The run's checkpoints from update `first` to `last`, every `every` updates."""
-    found = sorted((int(m.group(1)), p) for p in run_dir.glob("model_*.pt") if (m := _CKPT.search(p.name)))
-    return [(k, p) for k, p in found
+    return [(k, p) for k, p in run_checkpoints(run_dir)
             if k >= first and (last is None or k <= last) and (k - first) % every == 0]
 
 

@@ -60,11 +60,16 @@ def runner_config(cfg: TrainConfig) -> dict:
     }
 
 
+def run_checkpoints(run_dir: Path) -> list[tuple[int, Path]]:
+    """(iteration, path) of every model_<iteration>.pt in `run_dir`, in iteration order."""
+    return sorted((int(m.group(1)), p) for p in run_dir.glob("model_*.pt")
+                  if (m := re.fullmatch(r"model_(\d+)\.pt", p.name)))
+
+
 def latest_checkpoint(run_dir: Path) -> Path | None:
     """The model_<iteration>.pt with the highest iteration in `run_dir`."""
-    found = [(int(m.group(1)), p) for p in run_dir.glob("model_*.pt")
-             if (m := re.fullmatch(r"model_(\d+)\.pt", p.name))]
-    return max(found)[1] if found else None
+    found = run_checkpoints(run_dir)
+    return found[-1][1] if found else None
 
 
 def run_dir_checkpoint(run_dir: Path, resume: bool) -> Path | None:
