@@ -25,6 +25,7 @@ NAMESPACE = "/salamander_test"
 SIM_PARAMS = WORKSPACE / "config" / "sim.yaml"
 POLICY = Path(os.environ.get("SALAMANDER_TEST_POLICY") or WORKSPACE / "policies" / "default")
 NODES = bringup.nodes("sim")
+STAND, WALK, HOLD = 0, 1, 2  # PhaseState.MODE_*
 
 
 def require_policy() -> Path:
@@ -155,3 +156,27 @@ def displacement_in_start_frame(poses: np.ndarray) -> tuple[float, float, float]
     dx, dy = x1 - x0, y1 - y0
     dyaw = float(np.sum(np.angle(np.exp(1j * np.diff(poses[:, 3])))))  # unwrapped
     return c * dx + s * dy, -s * dx + c * dy, dyaw
+
+
+def walking(states: np.ndarray) -> bool:
+    """WALK in (nearly) every phase state; nearly: with the machine loaded (two cores, RTF 2-3)
+    a node can miss its inputs for the 0.5 s pose timeout, and then holds for one policy tick.
+    """
+    return len(states) > 0 and float(np.mean(states[:, 1] == WALK)) >= 0.95
+
+
+def from_first_in_mode(states: np.ndarray, mode: int, t0: float, within: float) -> np.ndarray:
+    """The phase states from the first one in `mode` on; it must come at most `within` s after t0.
+
+    A change (a command, poses that stop or come back) reaches the TG through DDS, a policy period
+    and a TG period, and every wall-clock delay of a loaded machine is real_time_factor times
+    longer in sim time. So a test bounds that lag and then checks everything after it, instead
+    of skipping a fixed time and requiring the new mode right after.
+    """
+    in_mode = np.flatnonzero(states[:, 1] == mode)
+    if not len(in_mode):
+        raise AssertionError(f"no phase state in mode {mode} after {t0:.2f} s (of {len(states)})")
+    lag = float(states[in_mode[0], 0] - t0)
+    if lag > within:
+        raise AssertionError(f"mode {mode} only {lag:.2f} s after {t0:.2f} s (at most {within} s)")
+    return states[in_mode[0]:]

@@ -19,18 +19,28 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from graph_client import NAMESPACE, NODES, GraphClient, require_policy, start_node
+from graph_client import (
+    HOLD,
+    NAMESPACE,
+    NODES,
+    WALK,
+    GraphClient,
+    from_first_in_mode,
+    require_policy,
+    start_node,
+    walking,
+)
 from ros_graph import BackgroundNode, RosGraph, requires_ros
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, requires_ros]
 
 RTF = 2.0
 POSE_TIMEOUT = 0.5  # config/sim.yaml
-HOLD_AFTER = POSE_TIMEOUT + 0.5  # a policy period, a TG period and DDS (x RTF) later
+LAG = 1.0  # [s] DDS, a policy period and a TG period: 0.5 s of wall time at RTF 2
+HOLD_AFTER = POSE_TIMEOUT + LAG  # the last good pose goes stale, then the hold reaches the TG
+RESUME_AFTER = LAG + 0.5  # fresh stacks take one more policy period, on a loaded machine more
 BAD, GOOD = 3.0, 5.0  # [s] of bad poses, then of good ones
 JUMP = 10.0  # [m]
-RESUME_SKIP = 1.0  # [s] fresh stacks, one policy period, the TG ramp
-STAND, WALK, HOLD = 0, 1, 2  # PhaseState.MODE_*
 
 
 class Relay(BackgroundNode):
@@ -71,11 +81,6 @@ def in_window(run: Run, name: str, skip: float) -> np.ndarray:
     t0, t1 = run.t[name]
     s = run.states
     return s[(s[:, 0] >= t0 + skip) & (s[:, 0] <= t1)]
-
-
-def walking(states: np.ndarray) -> bool:
-    """WALK in (nearly) every phase state, as in test_walking.py (a loaded machine may hold once)."""
-    return len(states) > 0 and float(np.mean(states[:, 1] == WALK)) >= 0.95
 
 
 def start_graph(graph: RosGraph) -> None:
@@ -141,19 +146,21 @@ def test_bad_poses_were_sent_in_both_windows(run):
 
 @pytest.mark.parametrize("bad", ["nan", "jump"])
 def test_the_phases_hold_while_only_bad_poses_come(bad, run):
-    s = in_window(run, bad, HOLD_AFTER)
-    assert len(s) > 20, f"{len(s)} phase states"
+    s = from_first_in_mode(in_window(run, bad, 0.0), HOLD, run.t[bad][0], HOLD_AFTER)
+    assert s[-1, 0] - s[0, 0] >= BAD - HOLD_AFTER - 0.1, "the hold was cut short"
     assert np.all(s[:, 1] == HOLD) and np.all(s[:, 7:12] == 0.0)
     assert np.all(s[:, 2:7] == s[0, 2:7])  # held, not creeping
 
 
 @pytest.mark.parametrize("bad", ["nan", "jump"])
 def test_walking_resumes_on_good_poses(bad, run):
-    assert walking(in_window(run, f"after {bad}", RESUME_SKIP))
+    window = f"after {bad}"
+    s = from_first_in_mode(in_window(run, window, 0.0), WALK, run.t[window][0], RESUME_AFTER)
+    assert s[-1, 0] - s[0, 0] >= GOOD - RESUME_AFTER - 0.1 and walking(s)
 
 
 def test_walking_before_the_bad_poses(run):
-    assert walking(in_window(run, "walk", RESUME_SKIP))
+    assert walking(in_window(run, "walk", 0.0))
 
 
 def test_each_rejection_is_counted_and_logged_with_its_cause(run):

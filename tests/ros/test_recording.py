@@ -29,6 +29,7 @@ pytestmark = [pytest.mark.ros, requires_ros]
 NAMESPACE = "/salamander_record"
 RTF = 2.0
 WALK_S = 4.0  # [s] sim time walked after the command
+COMMAND_LAG = 1.5  # [s] a command's DDS delivery to the recorder: 0.75 s of wall time at RTF 2
 TYPES = {
     f"{NAMESPACE}/gait_command": "salamander_msgs/msg/GaitCommand",
     f"{NAMESPACE}/body_pose": "geometry_msgs/msg/PoseStamped",
@@ -189,8 +190,10 @@ def test_stamps_log_time_on_the_sim_clock_publish_time_from_the_header(recorded)
     assert np.median(np.abs(lag)) < 0.05 and np.percentile(np.abs(lag), 95) < 0.5, np.percentile(lag, [5, 50, 95])
     commands = recorded.messages[f"{NAMESPACE}/gait_command"]
     assert commands and all(m.gait == 1 for _, _, _, m in commands)
-    for log_time, _, _, _ in commands:  # when the graph got it, in sim time
-        assert min(abs(log_time * 1e-9 - t) for t in recorded.sent) < 0.5, (log_time, recorded.sent)
+    # When the graph got it, in sim time: within COMMAND_LAG of a send. A wall-clock stamp would be
+    # off by decades, a node's own zero-based clock by the graph's start-up.
+    for log_time, _, _, _ in commands:
+        assert min(abs(log_time * 1e-9 - t) for t in recorded.sent) < COMMAND_LAG, (log_time, recorded.sent)
 
 
 def test_messages_deserialize_to_the_fields_the_graph_sent(recorded):

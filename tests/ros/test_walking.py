@@ -24,11 +24,16 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 from graph_client import (
+    HOLD,
+    STAND,
+    WALK,
     GraphClient,
     displacement_in_start_frame,
+    from_first_in_mode,
     require_policy,
     start_node,
     start_sim_graph,
+    walking,
 )
 from ros_graph import RosGraph, requires_ros
 
@@ -45,7 +50,8 @@ MIN_LATERAL = 0.25  # [m] in 20 s toward -y, gait 4
 MAX_DRIFT_RATIO = 0.5  # gait 1: sideways / forward
 MAX_LATERAL_DRIFT_RATIO = 1.0  # gait 4: forward / sideways (it starts with gait 1's momentum)
 MIN_TURN = 1.0  # [rad] clockwise in 20 s, gait 5
-STAND, WALK, HOLD = 0, 1, 2  # PhaseState.MODE_*
+STOP_S = 3.0  # [s] under the STOP command
+STOP_LAG = 1.5  # [s] DDS, a policy period and a TG period: 0.5 s of wall time at RTF 3
 RESTART_SKIP = 1.0  # [s] left out after a node process is restarted or continued (late first messages)
 NO_POSE = 4.0  # [s] of sim time with mocap_node stopped (SIGSTOP)
 NO_POSE_SKIP = POSE_TIMEOUT + 1.5  # the timeout, then a policy period, a TG period and DDS: at RTF 3
@@ -91,13 +97,6 @@ class Scenario:
         return (f"{name}: WALK in {np.mean(s[:, 1] == WALK):.3f} of {len(s)} states; not walking "
                 f"(start after window start, length) [sim s]: {stretches}; {zeros} of {len(v)} "
                 f"phase velocities zero; longest gap between them {gap:.2f} s")
-
-
-def walking(states: np.ndarray) -> bool:
-    """WALK in (nearly) every phase state; nearly: with the machine loaded (two cores, RTF 3)
-    a node can miss its inputs for the 0.5 s pose timeout, and then holds for one policy tick.
-    """
-    return len(states) > 0 and float(np.mean(states[:, 1] == WALK)) >= 0.95
 
 
 def resend_until_walking(client: GraphClient, gait: int, timeout: float = 30.0) -> float:
@@ -149,7 +148,7 @@ def run_scenario(graph: RosGraph, client: GraphClient, wall: dict) -> Scenario:
     for name in ("right", "clockwise"):  # the switches happen while walking
         t["switch to " + name] = (t[name][0] - 1.0, t[name][0] + 1.0)
     t0 = client.send(0)  # custom, no translation, no turn: STOP
-    t["stop"] = (t0, client.wait_sim(2.0))
+    t["stop"] = (t0, client.wait_sim(STOP_S))
     wall["gaits walked"] = round(time.monotonic() - start, 1)
 
     t0 = client.send(1)
@@ -261,14 +260,16 @@ def test_invalid_commands_are_rejected_and_the_gait_goes_on(walk):
 
 
 def test_stop_holds_the_phases(walk):
-    s = walk.states_in("stop", skip=0.5)  # a policy period, a TG period and DDS (x RTF) later
+    s = from_first_in_mode(walk.states_in("stop"), HOLD, walk.t["stop"][0], STOP_LAG)
+    assert s[-1, 0] - s[0, 0] >= STOP_S - STOP_LAG - 0.1, "the hold was cut short"
     assert np.all(s[:, 1] == HOLD) and np.all(s[:, 7:12] == 0.0)
     assert np.all(s[:, 2:7] == s[0, 2:7])
 
 
 def test_stale_body_pose_gives_zero_velocities_then_resumes(walk):
-    s = walk.states_in("no pose", skip=NO_POSE_SKIP)
-    assert len(s) and np.all(s[:, 1] == HOLD) and np.all(s[:, 7:12] == 0.0)
+    s = from_first_in_mode(walk.states_in("no pose"), HOLD, walk.t["no pose"][0], NO_POSE_SKIP)
+    assert s[-1, 0] - s[0, 0] >= NO_POSE - NO_POSE_SKIP - 0.1, "the hold was cut short"
+    assert np.all(s[:, 1] == HOLD) and np.all(s[:, 7:12] == 0.0)
     log = walk.logs["policy_node"]
     assert "stale inputs (body_pose " in log
     # Logged once per stale episode, not per tick (a CPU stall of mocap_node can add an episode).
