@@ -165,18 +165,23 @@ def walking(states: np.ndarray) -> bool:
     return len(states) > 0 and float(np.mean(states[:, 1] == WALK)) >= 0.95
 
 
-def from_first_in_mode(states: np.ndarray, mode: int, t0: float, within: float) -> np.ndarray:
-    """The phase states from the first one in `mode` on; it must come at most `within` s after t0.
+def from_first_in_mode(states: np.ndarray, mode: int, window: tuple[float, float], within: float) -> np.ndarray:
+    """The phase states of `window` (t0, t1) from the first one in `mode` on; it must come at most
+    `within` s after t0, and the states after it must reach to the window's end.
 
     A change (a command, poses that stop or come back) reaches the TG through DDS, a policy period
     and a TG period, and every wall-clock delay of a loaded machine is real_time_factor times
     longer in sim time. So a test bounds that lag and then checks everything after it, instead
     of skipping a fixed time and requiring the new mode right after.
     """
+    t0, t1 = window
     in_mode = np.flatnonzero(states[:, 1] == mode)
     if not len(in_mode):
         raise AssertionError(f"no phase state in mode {mode} after {t0:.2f} s (of {len(states)})")
     lag = float(states[in_mode[0], 0] - t0)
     if lag > within:
         raise AssertionError(f"mode {mode} only {lag:.2f} s after {t0:.2f} s (at most {within} s)")
-    return states[in_mode[0]:]
+    after = states[in_mode[0]:]
+    if after[-1, 0] - after[0, 0] < t1 - t0 - within - 0.1:
+        raise AssertionError(f"states in mode {mode} end at {after[-1, 0]:.2f} s, the window at {t1:.2f} s")
+    return after
