@@ -59,6 +59,9 @@ OBS_LAYOUT: tuple[tuple[str, int], ...] = (
 OBS_DIM = sum(width for _, width in OBS_LAYOUT)
 ACTION_DIM = NUM_PHASES
 
+SERVO_NO_LOAD_SPEED = 40.0 / 60.0 * 2.0 * math.pi
+"""No-load speed of the XW540-T260 at 12 V, 40 rpm = 4.19 rad/s: no joint of the robot turns faster."""
+
 RESET_HEIGHT = 0.11
 """Height [m] the body is dropped from at a reset (the highest stance hip height plus margin)."""
 

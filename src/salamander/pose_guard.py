@@ -7,12 +7,13 @@ takes over (the policy publishes zero phase velocities and the TG holds the phas
 
 The bound is physical, not statistical. The robot walks at about 0.1 m/s and turns at about
 0.2 rad/s (gait 1: ~1.9 m in 20 s, gait 5: ~3 rad in 20 s, tests/ros/test_walking.py); its
-servos' no-load speed is 4.19 rad/s (XW540-T260 at 12 V), which swings a foot some 0.15 m from
-its hip joint at ~0.6 m/s. MAX_BODY_SPEED and MAX_BODY_YAW_RATE sit an order of magnitude above all
-of that, and far below what bad data looks like: front and hind markers swapped within one
-100 Hz frame is a yaw step of pi in 0.01 s (314 rad/s), a marker mislabelled across the capture
-volume is metres in one frame. The slack covers measurement noise and two samples that arrive
-with (almost) the same time: then the rate bound alone would allow no motion at all.
+servos' no-load speed is 4.19 rad/s (constants.SERVO_NO_LOAD_SPEED), which swings a foot some
+0.15 m from its hip joint at ~0.6 m/s. MAX_BODY_SPEED and MAX_BODY_YAW_RATE sit an order of
+magnitude above all of that, and far below what bad data looks like: front and hind markers
+swapped within one 100 Hz frame is a yaw step of pi in 0.01 s (314 rad/s), a marker mislabelled
+across the capture volume is metres in one frame. The slack covers measurement noise and two
+samples that arrive with (almost) the same time: then the rate bound alone would allow no motion
+at all.
 """
 
 from __future__ import annotations

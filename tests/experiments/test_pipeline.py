@@ -2,6 +2,7 @@
 number in the report's tables equal to the record it came from."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -52,6 +53,11 @@ def test_record_holds_what_the_report_needs(records):
     assert eq["states"] == 22 * 40 + 60 and set(eq["elements"]) == {"g1", "g2", "g1g2"}
     with np.load(records / "e2e_seed0" / "rollouts.npz") as a:
         assert "phase" not in a.files and a["pose"].shape == (22, 41, 3)
+    motion = _doc(records, "ours_seed0", "joint_motion.json")
+    assert motion["steps"] == 40 and [g["gait"] for g in motion["gaits"]] == [g.number for g in GAITS]
+    # The TG moves a target at most A * omega_max = pi/12 * pi/2 = 0.411 rad/s.
+    assert motion["all"]["target_rate_rps"]["max"] <= math.pi ** 2 / 24 + 1e-6
+    assert motion["all"]["share_target_rate_above_envelope"] == 0.0
 
 
 def test_stand_in_is_refused_unless_asked(tiny_runs, tmp_path, capsys):

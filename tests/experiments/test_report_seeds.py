@@ -43,6 +43,8 @@ ARC = {0: 0.3 * np.pi, 1: 0.4 * np.pi}  # w/o Cov.'s leg phase on gait 2 alterna
 FLAGS = {"ours": ("phase", True, True), "wo_cov": ("phase", False, True), "wo_aug": ("phase", True, False),
          "e2e": ("joint", True, True)}
 ITERATIONS, PER_ITERATION = 100, 3000
+JOINT_SPEED_MAX = {"ours": (1.0, 1.2), "e2e": (5.0, 6.0)}  # w/o Cov., w/o Aug.: recorded before the measure
+ENVELOPE_SHARE = {"ours": (0.0, 0.0), "e2e": (0.30, 0.50)}
 
 
 def _ms(mean: float, std: float = 0.0) -> dict:
@@ -127,6 +129,14 @@ def write_record(root: Path, method: str, seed: int, smoothness_weight: float = 
         g: {"mean": rel, "std": 0.0, "max": rel, "relative": rel} for g in ("g1", "g2", "g1g2")}}))
     _curves(d / "curves.csv", method, seed)
     np.savez_compressed(d / "rollouts.npz", **_arrays(method, seed))
+    if method in JOINT_SPEED_MAX:
+        speed = JOINT_SPEED_MAX[method][seed]
+        stats = {"target_rate_rps": {"p95": speed / 2, "max": speed}, "joint_speed_rps": {"p95": speed / 2,
+                 "max": speed}, "share_speed_above_no_load": 0.1 * (speed > 4.19),
+                 "share_target_rate_above_envelope": ENVELOPE_SHARE[method][seed]}
+        (d / "joint_motion.json").write_text(json.dumps({"dt": DT, "no_load_speed_rps": 4.18879,
+                                                         "envelope_max_rate_rps": 1.5, "steps": STEPS,
+                                                         "all": stats, "gaits": []}))
     return d
 
 
@@ -256,6 +266,19 @@ def test_symmetry_score_per_seed_and_mean(two_seeds):
     assert "| Ours | 0: 2.0 %, 1: 4.0 % | 3.0 % | 1.0 % |" in section
     assert "| w/o Aug. | 0: 50.0 %, 1: 70.0 % | 60.0 % | 10.0 % |" in section
     assert "has a smaller error than the one without (-57.0 pp, beyond the combined spread 11.0 pp)" in section
+
+
+def test_joint_motion_per_method_against_the_servo_and_the_envelope(two_seeds):
+    _, text = two_seeds
+    section = _section(text, "10.")
+    # Ours: max 1.0, 1.2 -> 1.10 ± 0.10, p95 half of it; no-load share 0; envelope share 0.
+    assert "| Ours | 0.55 ± 0.05 | 1.10 ± 0.10 | 0.55 ± 0.05 | 1.10 ± 0.10 | 0.00 ± 0.00 | 0.00 ± 0.00 |" in section
+    # E2E: max 5, 6 -> 5.50 ± 0.50; above no-load 10 % on both seeds; envelope 30 %, 50 % -> 40 ± 10 %.
+    assert "| E2E | 2.75 ± 0.25 | 5.50 ± 0.50 | 2.75 ± 0.25 | 5.50 ± 0.50 | 10.00 ± 0.00 | 40.00 ± 10.00 |" in section
+    assert "| w/o Cov. | — | — | — | — | — | — |" in section
+    assert "Not measured (recorded before this measure): wo_cov_seed0, wo_cov_seed1, wo_aug_seed0" in section
+    assert "E2E's fastest joint turns at 5.50 rad/s, Ours' at 1.10 rad/s (the servos' no-load speed: 4.19)" in section
+    assert "40.0 % of E2E's target steps exceed the envelope's rate limit" in section
 
 
 def test_diagonal_yaw_difference_and_curve_gaps(two_seeds):

@@ -3,7 +3,8 @@
 `experiment record` writes these files and `experiment report` reads nothing else, so the names
 live here once. A record is small enough to commit (< 2 MB with the cpu preset's network): the
 run's resolved config and session log, its training curves as CSV, the exported policy, the two
-evaluation JSONs, the equivariance measure, and float32 rollout arrays for the figures.
+evaluation JSONs, the equivariance measure, the joint motion of the figure rollouts, and float32
+rollout arrays for the figures.
 Beside the records, experiments/ may hold the E2E smoothness-weight sweep (E2E_SWEEP; its schema
 is in the docstring of experiments/report.py).
 """
@@ -28,6 +29,7 @@ EVAL_REWARD = "eval_reward.json"
 EVAL_DEVIATION = "eval_deviation.json"
 EQUIVARIANCE = "equivariance.json"
 ARRAYS = "rollouts.npz"
+JOINT_MOTION = "joint_motion.json"
 E2E_SWEEP = "e2e_sweep.json"
 
 METHODS: dict[str, str] = {"ours": "Ours", "wo_cov": "w/o Cov.", "wo_aug": "w/o Aug.", "e2e": "E2E"}
@@ -90,6 +92,9 @@ class Record:
     arrays: dict[str, np.ndarray]
     config: dict = field(default_factory=dict)
     """The run's resolved config.yaml ({} where a record lacks it)."""
+    joint_motion: dict | None = None
+    """Joint-target rates and joint speeds of the figure rollouts (None in records made before
+    `experiment record` measured them)."""
 
     @property
     def method(self) -> str:
@@ -127,8 +132,9 @@ def load_record(path: str | Path) -> Record:
     with np.load(path / ARRAYS) as npz:
         arrays = {k: npz[k] for k in npz.files}
     config = yaml.safe_load((path / CONFIG).read_text()) if (path / CONFIG).is_file() else {}
+    motion = _json(path / JOINT_MOTION) if (path / JOINT_MOTION).is_file() else None
     return Record(path, manifest, _json(path / EVAL_REWARD), _json(path / EVAL_DEVIATION),
-                  _json(path / EQUIVARIANCE), read_curves(path / CURVES), arrays, config or {})
+                  _json(path / EQUIVARIANCE), read_curves(path / CURVES), arrays, config or {}, motion)
 
 
 def load_records(root: str | Path) -> list[Record]:

@@ -4,7 +4,8 @@ The report must be regenerable without training or simulating, so every rollout 
 tabulates happens here, once, with the seeds written down: the paper's two evaluation protocols
 through `evaluate` (cumulative reward: 3 x 25 s per gait; deviation: 10 x 100 s per gait), one
 rollout per gait and the 1->4->2->3->5->6 switching sequence for the figures through `rollout`,
-and the equivariance error over the states of those rollouts. The record is written into a
+the equivariance error over the states of those rollouts, and how fast the figure rollouts drive
+the joints (joint_motion). The record is written into a
 temporary sibling and renamed into place, so a failure leaves no half record behind.
 """
 
@@ -26,6 +27,7 @@ from salamander_train.equivariance import equivariance_error, representations
 from salamander_train.evaluate import evaluate, rounded
 from salamander_train.experiments import data as layout
 from salamander_train.experiments import paper_values as pv
+from salamander_train.joint_motion import JointMotionRecorder, joint_motion
 from salamander_train.presets import PRESET_DIR, load_preset
 from salamander_train.provenance import code_commit
 from salamander_train.rollout import Command, Rollouts, rollout, rollout_sequence
@@ -196,7 +198,11 @@ def _write_rollouts(tmp: Path, policy_dir: Path, final_policy: str, p: Protocol)
     _write_json(tmp / layout.EVAL_DEVIATION,
                 _eval(policy_dir, final_policy, p.episodes_dev, p.duration_dev, p.seed))
     policy = load_any(policy_dir)
-    figs = rollout(policy, [g.number for g in GAITS], 1, p.duration_figures, p.seed)
+    joints = JointMotionRecorder()
+    figs = rollout(policy, [g.number for g in GAITS], 1, p.duration_figures, p.seed, observe=joints)
+    motion = joint_motion(joints, [c.gait for c in figs.commands])
+    motion["source"] = "every control step of the figure rollouts (22 gaits, one each)"
+    _write_json(tmp / layout.JOINT_MOTION, rounded(motion))
     seq = rollout_sequence(policy, list(layout.TRANSITION_SEQUENCE), p.segment, p.seed)
     np.savez_compressed(tmp / layout.ARRAYS, **_figure_arrays(figs, seq))
     states = np.concatenate([figs.obs.reshape(-1, figs.obs.shape[-1]), seq.obs[0]])

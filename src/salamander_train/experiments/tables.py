@@ -325,3 +325,37 @@ def provenance_table(records: Sequence[Record]) -> str:
             f"{p['duration_dev']:g} s; {p['duration_figures']:g} s, {p['segment']:g} s/segment",
             str(p["seed"]), r.manifest["recorded_at"]])
     return table(head, rows)
+
+
+JOINT_MOTION_COLUMNS: tuple[tuple[str, str, float], ...] = (
+    ("target rate p95 [rad/s]", "target_rate_rps.p95", 1.0),
+    ("target rate max [rad/s]", "target_rate_rps.max", 1.0),
+    ("joint speed p95 [rad/s]", "joint_speed_rps.p95", 1.0),
+    ("joint speed max [rad/s]", "joint_speed_rps.max", 1.0),
+    ("speeds above no-load [%]", "share_speed_above_no_load", 100.0),
+    ("target steps above envelope [%]", "share_target_rate_above_envelope", 100.0),
+)
+"""Joint-motion table columns: (head, key path in joint_motion.json's "all", factor)."""
+
+
+def joint_motion_stat(records: Sequence[Record], key: str, factor: float = 1.0) -> SeedStat | None:
+    """A joint-motion value over all gaits, per seed; None where no record of them measured it."""
+    measured = [r for r in records if r.joint_motion is not None]
+    if not measured:
+        return None
+
+    def value(r: Record) -> float:
+        entry = r.joint_motion["all"]
+        for part in key.split("."):
+            entry = entry[part]
+        return float(entry)
+
+    return analysis.per_seed(measured, value).scaled(factor)
+
+
+def joint_motion_table(groups: Groups) -> str:
+    """Per method, mean ± seed spread of how fast its figure rollouts drive the joints."""
+    rows = [[label(m, groups), *(mean_spread(joint_motion_stat(rs, key, factor), 2)
+                                 for _, key, factor in JOINT_MOTION_COLUMNS)]
+            for m, rs in groups.items()]
+    return table(["method", *(head for head, _, _ in JOINT_MOTION_COLUMNS)], rows)
