@@ -31,6 +31,7 @@ train:
     distribution: beta
     init_std: 1.0
     std_max: null
+    value_network: separate
   ppo:
     num_learning_epochs: 5
     num_mini_batches: 4
@@ -39,13 +40,13 @@ train:
     lam: 0.95
     value_loss_coef: 1.0
     entropy_coef: 0.01
-    learning_rate: 0.001
+    learning_rate: 0.0003
     max_grad_norm: 1.0
     schedule: fixed
     desired_kl: 0.01
   runner:
     num_steps_per_env: 50
-    max_iterations: 2301
+    max_iterations: 4001
     save_interval: 50
   augmentation: true
   notes:
@@ -55,8 +56,15 @@ train:
     network: '[256, 128, 64] instead of [1024, 512, 256]: about 1/10 of the update
       cost'
     epochs: 5 epochs instead of 20, matching the 13x smaller batch (rsl-rl's default)
-    iterations: '2,301 updates (7.4 M control steps) instead of 100,000 episodes (30
-      M steps): what two CPU cores give in about 1.5 h'
+    value_network: 'separate actor and critic MLPs (rsl-rl''s default) instead of
+      the paper''s shared backbone: with a shared backbone none of seeds 0-3 swept
+      every leg in 250 updates, with separate networks two did (docs/TRAINING.md)'
+    learning_rate: '3e-4 instead of 1e-3: the paper''s rate goes with batches 13 times
+      larger; scaled by the square root of the batch it is 2.8e-4, and with it five
+      of six seeds sweep every leg on forward against two with 1e-3'
+    iterations: '4,001 updates (12.8 M control steps) instead of 100,000 episodes
+      (30 M steps): with 3e-4 the lateral, diagonal and oblique gaits reach their
+      headings after about 3,000 updates'
 robot:
   scene: scene.xml
   timestep: 0.005
