@@ -8,6 +8,7 @@ from rsl_rl.utils import resolve_nn_activation
 from salamander import config
 from salamander.env import EnvConfig
 from salamander.resources import data_path
+from salamander_train.lr_steps import LearningRateStep, steps_problem
 from salamander_train.shared_backbone import ALGORITHM as SHARED_BACKBONE_PPO
 
 PRESET_DIR = data_path("config", "train")
@@ -68,6 +69,9 @@ class NetConfig:
 
 @dataclass(frozen=True)
 class PPOConfig:
+    """rsl-rl-lib's PPO arguments, and `learning_rate_steps`: rate changes at given updates of a
+    `fixed` schedule (salamander_train.lr_steps), which is ours and not passed to rsl-rl."""
+
     num_learning_epochs: int = 20
     num_mini_batches: int = 4
     clip_param: float = 0.2
@@ -79,10 +83,17 @@ class PPOConfig:
     max_grad_norm: float = 1.0
     schedule: str = "fixed"
     desired_kl: float = 0.01
+    learning_rate_steps: tuple[LearningRateStep, ...] = ()
 
     def validate(self):
         if self.schedule not in ("fixed", "adaptive"):
             yield "schedule", f"must be 'fixed' or 'adaptive', got {self.schedule!r}"
+        if self.learning_rate_steps and self.schedule != "fixed":
+            yield "learning_rate_steps", ("change the rate of a 'fixed' schedule only (the "
+                                          "adaptive one sets its own), got schedule "
+                                          f"{self.schedule!r}")
+        if (problem := steps_problem(self.learning_rate_steps)) is not None:
+            yield "learning_rate_steps", problem
         if not 0 < self.gamma <= 1:
             yield "gamma", f"must be in (0, 1], got {self.gamma}"
         if not 0 <= self.lam <= 1:

@@ -36,6 +36,7 @@ from salamander_train.distributed import (
     world_from_env,
 )
 from salamander_train.presets import VALUE_NETWORKS, TrainConfig
+from salamander_train.lr_steps import LearningRateSteps
 from salamander_train.provenance import code_commit, code_dirty
 from salamander_train.resume import ResumePoint, restore, saved_resume_state
 
@@ -43,6 +44,7 @@ from salamander_train.resume import ResumePoint, restore, saved_resume_state
 def runner_config(cfg: TrainConfig) -> dict:
     """The nested dict rsl-rl-lib 5.5 expects, built from a validated preset."""
     net = cfg.network
+    ppo = {k: v for k, v in dataclasses.asdict(cfg.ppo).items() if k != "learning_rate_steps"}
     symmetry = {"use_data_augmentation": True, "use_mirror_loss": False, "mirror_loss_coeff": 0.0,
                 "data_augmentation_func": "salamander_train.augmentation:augment"}
     return {
@@ -55,7 +57,7 @@ def runner_config(cfg: TrainConfig) -> dict:
                   "distribution_cfg": net.distribution_cfg()},
         "critic": {"class_name": "MLPModel", "hidden_dims": list(net.hidden_dims),
                    "activation": net.activation, "obs_normalization": False},
-        "algorithm": {"class_name": VALUE_NETWORKS[net.value_network], **dataclasses.asdict(cfg.ppo),
+        "algorithm": {"class_name": VALUE_NETWORKS[net.value_network], **ppo,
                       "symmetry_cfg": symmetry if cfg.augmentation else None},
     }
 
@@ -299,6 +301,9 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         with open(log_path, "a") as log_file, contextlib.redirect_stdout(log_file):
             runner, resume_point, start, how = _start_runner(cfg, env, run_dir, device, ckpt,
                                                              checkpoint, world)
+            if cfg.ppo.learning_rate_steps:
+                LearningRateSteps(runner.alg, cfg.ppo.learning_rate, cfg.ppo.learning_rate_steps,
+                                  start)
             total = iterations if iterations is not None else cfg.runner.max_iterations
             steps_per_it = cfg.env.num_envs * cfg.runner.num_steps_per_env
             DigestLog(runner, world).write("start", start)

@@ -6,7 +6,7 @@ import pytest
 
 from salamander_train.experiments.analysis import category_stats, pooled
 from salamander_train.experiments.paper_values import PAPER_REWARD, PAPER_REWARD_CATEGORY
-from salamander_train.experiments.record import curve_columns
+from salamander_train.experiments.record import curve_columns, infer_preset
 from salamander_train.metrics import circular_span
 from salamander_train.tb_scalars import Series, read_all_scalars, smooth_over
 
@@ -118,3 +118,21 @@ def test_verdict_rules():
     assert top_verdict({k: v for k, v in stats.items() if k != "b"}, "ours") == REPRODUCED
     assert beyond(seed_stat([0.90, 0.94]), 0.85) == 1 and beyond(seed_stat([0.8, 0.9]), 0.85) == 0
     assert beyond(seed_stat([0.3, 0.4]), 0.5) == -1
+
+
+def test_a_run_from_before_a_setting_existed_still_names_its_preset():
+    """A run's config.yaml lacks settings added to the code after it trained (here
+    ppo.learning_rate_steps, whose default the run trained with): it is still the cpu preset, and
+    its --threads override is listed; another learning rate is not the cpu preset.
+    """
+    import dataclasses
+
+    from salamander_train.presets import load_preset
+    from salamander_train.train import as_read_back
+
+    run = as_read_back(dataclasses.asdict(load_preset("cpu")))
+    del run["ppo"]["learning_rate_steps"]
+    run["env"]["threads"] = 1
+    assert infer_preset(run) == ("cpu", {"env.threads": 1})
+    run["ppo"]["learning_rate"] = 5e-4
+    assert infer_preset(run) == ("custom", {})

@@ -377,3 +377,16 @@ def test_records_of_a_preset_that_changed_since_say_so(tmp_path):
     assert (f"**`ours_seed0` trained with the `cpu` preset as it was then: ppo.learning_rate 0.005 "
             f"(the preset now: {now['ppo']['learning_rate']!r}). Their numbers describe that setting.**") in header
     assert "`ours_seed1` trained" not in header and header.count("as it was then") == 1
+
+
+def test_a_changed_list_setting_is_named_too(tmp_path):
+    """A setting that is a list (the network's widths) is named like a number."""
+    root = build(tmp_path / "exp")
+    now = dataclasses.asdict(load_preset("cpu"))
+    path = root / "ours_seed0" / "config.yaml"
+    cfg = yaml.safe_load(path.read_text())
+    cfg["train"] |= {"network": now["network"] | {"hidden_dims": [64, 64]}, "ppo": now["ppo"]}
+    path.write_text(yaml.safe_dump(cfg))
+    header = write_report(root, tmp_path / "REPORT.md").read_text().split("\n## 1.")[0]
+    assert (f"**`ours_seed0` trained with the `cpu` preset as it was then: network.hidden_dims "
+            f"[64, 64] (the preset now: {now['network']['hidden_dims']!r}).") in header

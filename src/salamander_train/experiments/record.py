@@ -28,11 +28,11 @@ from salamander_train.evaluate import evaluate, rounded
 from salamander_train.experiments import data as layout
 from salamander_train.experiments import paper_values as pv
 from salamander_train.joint_motion import JointMotionRecorder, joint_motion
-from salamander_train.presets import PRESET_DIR, load_preset
+from salamander_train.presets import PRESET_DIR, TrainConfig, load_preset
 from salamander_train.provenance import code_commit
 from salamander_train.rollout import Command, Rollouts, rollout, rollout_sequence
 from salamander_train.tb_scalars import Series, read_all_scalars
-from salamander_train.train import latest_checkpoint
+from salamander_train.train import as_read_back, latest_checkpoint
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,14 +69,26 @@ PRESET_PARTS = ("network", "ppo")
 """The config parts that only a preset sets (the CLI cannot), so they identify it."""
 
 
+def with_default_keys(train_cfg: dict) -> dict:
+    """A run's recorded train settings with each key its config.yaml predates (a setting added to
+    the code after the run) at the dataclass default, which is what the run trained with; a part
+    the record lacks altogether stays absent.
+    """
+    defaults = as_read_back(dataclasses.asdict(TrainConfig()))
+    return {part: defaults[part] | values if part in PRESET_PARTS and isinstance(values, dict) else values
+            for part, values in train_cfg.items()}
+
+
 def preset_drift(train_cfg: dict, preset: str) -> dict[str, tuple[object, object]]:
     """{"part.key": (run's value, preset's value now)} where a run's network and PPO settings differ
     from those of the named preset as it is today; {} for a preset that is not shipped any more.
+    A setting the run's config.yaml predates is compared at its default, which the run trained with.
     """
     path = PRESET_DIR / f"{preset}.yaml"
     if not path.is_file():
         return {}
-    now = dataclasses.asdict(load_preset(str(path)))
+    train_cfg = with_default_keys(train_cfg)
+    now = as_read_back(dataclasses.asdict(load_preset(str(path))))
     return {f"{part}.{k}": (train_cfg[part][k], v) for part in PRESET_PARTS
             for k, v in now[part].items() if k in train_cfg.get(part, {}) and train_cfg[part][k] != v}
 
@@ -85,10 +97,13 @@ def infer_preset(train_cfg: dict) -> tuple[str, dict]:
     """(preset name, overrides) whose network and PPO settings the run used; ('custom', {}) if none.
 
     config.yaml stores the resolved settings, not the preset's name; network and PPO cannot be
-    changed from the CLI, so they identify the preset, and what differs elsewhere is listed.
+    changed from the CLI, so they identify the preset, and what differs elsewhere is listed. A
+    setting added to the code after the run trained is compared at its default, which is what
+    the run trained with.
     """
+    train_cfg = with_default_keys(train_cfg)
     for path in sorted(PRESET_DIR.glob("*.yaml")):
-        preset = dataclasses.asdict(load_preset(str(path)))
+        preset = as_read_back(dataclasses.asdict(load_preset(str(path))))
         if all(preset[k] == train_cfg[k] for k in PRESET_PARTS):
             overrides = {f"{part}.{k}": v for part in ("env", "runner")
                          for k, v in train_cfg[part].items()

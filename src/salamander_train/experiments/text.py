@@ -144,16 +144,17 @@ def preset_drift_notes(records: Sequence[Record]) -> list[str]:
     """Records trained with a preset that has changed since: which settings, then and now. The
     records keep the preset's name, so without this a reader would take them for today's preset.
     """
-    runs: dict[tuple, list[str]] = {}
+    runs: dict[tuple[str, str], list[str]] = {}
     for r in records:
         preset = r.manifest["training"]["preset"]
         if (train := r.config.get("train")) and (drift := preset_drift(train, preset)):
-            key = (preset, tuple(sorted(drift.items())))
-            runs.setdefault(key, []).append(f"`{r.path.name}`")
-    return [f"{', '.join(names)} trained with the `{preset}` preset as it was then: "
-            + "; ".join(f"{k} {then!r} (the preset now: {now!r})" for k, (then, now) in drift)
-            + ". Their numbers describe that setting."
-            for (preset, drift), names in runs.items()]
+            # The text itself groups the records: settings may be lists, which cannot be keys.
+            text = "; ".join(f"{k} {then!r} (the preset now: {now!r})"
+                             for k, (then, now) in sorted(drift.items()))
+            runs.setdefault((preset, text), []).append(f"`{r.path.name}`")
+    return [f"{', '.join(names)} trained with the `{preset}` preset as it was then: {text}. "
+            "Their numbers describe that setting."
+            for (preset, text), names in runs.items()]
 
 
 def sentences(parts: Sequence[str]) -> str:
