@@ -16,7 +16,8 @@ from dataclasses import dataclass
 @dataclass(frozen=True)
 class LearningRateStep:
     """From update `update` on (0-based, as the checkpoints count), the learning rate is
-    `learning_rate`."""
+    `learning_rate`.
+    """
 
     update: int
     learning_rate: float

@@ -70,7 +70,8 @@ class NetConfig:
 @dataclass(frozen=True)
 class PPOConfig:
     """rsl-rl-lib's PPO arguments, and `learning_rate_steps`: rate changes at given updates of a
-    `fixed` schedule (salamander_train.lr_steps), which is ours and not passed to rsl-rl."""
+    `fixed` schedule (salamander_train.lr_steps), which is ours and not passed to rsl-rl.
+    """
 
     num_learning_epochs: int = 20
     num_mini_batches: int = 4

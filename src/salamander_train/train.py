@@ -35,8 +35,8 @@ from salamander_train.distributed import (
     rank_seed,
     world_from_env,
 )
-from salamander_train.presets import VALUE_NETWORKS, TrainConfig
 from salamander_train.lr_steps import LearningRateSteps
+from salamander_train.presets import VALUE_NETWORKS, TrainConfig
 from salamander_train.provenance import code_commit, code_dirty
 from salamander_train.resume import ResumePoint, restore, saved_resume_state
 
