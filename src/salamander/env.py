@@ -74,6 +74,7 @@ class SalamanderEnv(VecEnv):
         self.extra_weights = {"smoothness": cfg.smoothness_weight}  # a controller's extra terms
         self.episode_length_buf = torch.zeros(cfg.num_envs, dtype=torch.long)
         self._episode_sums = {k: np.zeros(cfg.num_envs) for k in (*TERMS, "total", "no_coverage")}
+        self.weighted_terms: dict[str, np.ndarray] = {}  # the last step's reward, term by term
         self.symmetry_obs = torch.tensor(
             np.stack([controller.observation_matrix(g) for g in symmetry.GROUP]), dtype=torch.float32)
         self.symmetry_actions = torch.tensor(
@@ -102,6 +103,13 @@ class SalamanderEnv(VecEnv):
         pose = body_pose_from_girdles(self.sim.front[ids], self.sim.hind[ids])
         self.controller.reset(ids, phase, pose, command)
 
+    def _weighted(self, terms: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Each term of a step's reward times the weight it trains with: they sum to the reward,
+        so a rollout can say which term its return comes from.
+        """
+        weights = dict(zip(TERMS, self.reward.weights, strict=True)) | self.extra_weights
+        return {name: weights[name] * value for name, value in terms.items()}
+
     def _obs(self) -> TensorDict:
         obs = torch.as_tensor(self.controller.observe(), dtype=torch.float32)
         return TensorDict({"policy": obs}, batch_size=[self.num_envs])
@@ -119,6 +127,7 @@ class SalamanderEnv(VecEnv):
         for name, value in self.controller.extra_reward_terms().items():
             terms[name] = value
             reward = reward + self.extra_weights[name] * value
+        self.weighted_terms = self._weighted(terms)
         full = total_reward(terms, self.cfg.reward.weights)
         no_cov = full - self.cfg.reward.weights[TERMS.index("coverage")] * terms["coverage"]
         for k in TERMS:

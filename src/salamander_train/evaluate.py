@@ -74,6 +74,9 @@ def summarize(command: Command, rollouts: Rollouts, robots: slice, window_s: flo
                                  else metrics.mean_std(metrics.deviation_distance_m(pose))),
         "cumulative_reward": metrics.mean_std(
             metrics.cumulative_reward(rollouts.reward[robots], rollouts.dt, window_s)),
+        "cumulative_reward_terms": ({
+            name: metrics.mean_std(metrics.cumulative_reward(values[robots], rollouts.dt, window_s))
+            for name, values in rollouts.reward_terms.items()} if rollouts.reward_terms else None),
         "speed_mps": metrics.mean_std(metrics.speed_mps(pose, duration)),
         "yaw_rate_rps": metrics.mean_std(metrics.yaw_rate_rps(pose, duration)),
         "progress_m": metrics.mean_std(metrics.progress_m(pose, heading)) if command.translates else None,

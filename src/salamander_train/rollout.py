@@ -91,6 +91,7 @@ class Rollouts:
     reward: np.ndarray  # (N, T) the env's reward of each step
     command: np.ndarray  # (N, T, 3) command vector in force during each step
     obs: np.ndarray | None = None  # (N, T, obs_dim) float32 policy input at each step
+    reward_terms: dict[str, np.ndarray] | None = None  # per term (N, T), weighted: they sum to reward
 
     @property
     def steps(self) -> int:
@@ -136,6 +137,7 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
     reward = np.empty((n, steps))
     command = np.empty((n, steps, 3))
     observed = np.empty((n, steps, env.controller.obs_dim), dtype=np.float32)
+    terms: dict[str, np.ndarray] = {}
     try:
         _set_commands(env, commands)
         pose[:, 0] = body_pose_from_girdles(env.sim.front, env.sim.hind)
@@ -154,6 +156,8 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
             _, rew, _, _ = env.step(torch.as_tensor(policy(obs), dtype=torch.float32))
             pose[:, t + 1] = body_pose_from_girdles(env.sim.front, env.sim.hind)
             reward[:, t] = rew.numpy()
+            for name, value in env.weighted_terms.items():
+                terms.setdefault(name, np.empty((n, steps)))[:, t] = value
             if phased:
                 phase[:, t + 1] = env.controller.phase
                 omega[:, t] = env.controller.omega
@@ -162,7 +166,7 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
     finally:
         env.close()
     return Rollouts(list(commands), episodes, env.controller.dt, pose, phase, omega, reward, command,
-                    observed)
+                    observed, terms)
 
 
 def rollout(policy: Policy, commands: Sequence[CommandLike], episodes: int, duration: float,

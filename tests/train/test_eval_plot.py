@@ -26,6 +26,9 @@ def test_eval_json_and_table(smoke_checkpoint, tmp_path, capsys):
     for g in doc["gaits"]:
         for key in ("cumulative_reward", "speed_mps", "yaw_rate_rps"):
             assert set(g[key]) == {"mean", "std"}
+        terms = g["cumulative_reward_terms"]  # the paper's six, weighted: their sum is the reward
+        assert tuple(terms) == ("toward", "perp", "turn", "u_turn", "u_move", "coverage")
+        assert sum(t["mean"] for t in terms.values()) == pytest.approx(g["cumulative_reward"]["mean"], abs=1e-5)
     success = doc["success"]
     assert [g["gait"] for g in success["gaits"]] == [1, 5, 7]
     assert not success["repertoire_complete"] and not success["meets_bar"]

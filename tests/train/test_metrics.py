@@ -116,11 +116,12 @@ def test_cumulative_reward_window_and_mean_std():
     assert metrics.mean_std(np.array([1.0, 3.0])) == {"mean": 2.0, "std": 1.0}
 
 
-def _rollouts(commands, poses, reward=None):
+def _rollouts(commands, poses, reward=None, reward_terms=None):
     pose = np.array(poses, dtype=float)
     n, t1 = pose.shape[:2]
     reward = np.ones((n, t1 - 1)) if reward is None else reward
-    return Rollouts(commands, 1, 0.1, pose, None, None, reward, np.zeros((n, t1 - 1, 3)))
+    return Rollouts(commands, 1, 0.1, pose, None, None, reward, np.zeros((n, t1 - 1, 3)),
+                    reward_terms=reward_terms)
 
 
 def test_summarize_applies_each_metric_to_its_gaits():
@@ -135,6 +136,12 @@ def test_summarize_applies_each_metric_to_its_gaits():
     assert a["body_direction_error_deg"]["mean"] == pytest.approx(math.degrees(math.atan2(1.0, 0.5)))  # last step
     assert a["speed_mps"]["mean"] == pytest.approx(math.sqrt(2) / 0.2)
     assert a["cumulative_reward"]["mean"] == pytest.approx(2.0)
+    assert a["cumulative_reward_terms"] is None  # a rollout recorded without its terms
+    split = _rollouts([fwd], poses[:1], reward_terms={"toward": np.array([[0.75, 1.25]]),
+                                                      "coverage": np.array([[0.25, -0.25]])})
+    assert summarize(fwd, split, slice(0, 1), 25.0)["cumulative_reward_terms"] == {
+        "toward": {"mean": 2.0, "std": 0.0}, "coverage": {"mean": 0.0, "std": 0.0}}
+    assert summarize(fwd, split, slice(0, 1), 0.1)["cumulative_reward_terms"]["toward"]["mean"] == 0.75
     b = summarize(rot, rec, slice(1, 2), 25.0)
     assert b["deviation_angle_deg"] is None and b["progress_m"] is None
     assert b["body_direction_error_deg"] is None and b["deviation_angle_instant_deg"] is None
