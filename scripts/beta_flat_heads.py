@@ -60,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
     for path in args.checkpoints:
         policy = load_any(path)
         if policy.metadata.get("distribution") != BETA:
-            print(f"{path}: not a Beta policy", file=sys.stderr)
+            print(f"{path}: not read with rsl-rl's Beta, whose heads these are", file=sys.stderr)
             return 2
         r = rollout(policy, commands, args.episodes, args.duration, args.seed)
         with torch.no_grad():

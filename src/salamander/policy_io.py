@@ -7,8 +7,8 @@ observation layout, network shape, action distribution). The loader refuses anyt
 not match this build.
 
 The deterministic action is the action distribution's own: the network output for a Gaussian,
-the mean (alpha / (alpha + beta), rescaled to [-1, 1]) for a Beta, computed by rsl-rl-lib's
-module for it, so deployment and training agree on what the policy means.
+the mean (alpha / (alpha + beta), rescaled to [-1, 1]) for a Beta, computed by the distribution
+class's own module for it, so deployment and training agree on what the policy means.
 """
 
 import json
@@ -21,11 +21,12 @@ from pathlib import Path
 import numpy as np
 import torch
 from rsl_rl.modules import MLP
-from rsl_rl.modules.distribution import BetaDistribution
+from rsl_rl.utils import resolve_class
 
 import salamander.constants as C  # noqa: N812 - short alias for many constants
 from salamander.policy_metadata import (
     BETA,
+    BETAS,
     DISTRIBUTIONS,
     FORMAT,
     GAUSSIAN,
@@ -39,7 +40,7 @@ from salamander.policy_metadata import (
 )
 
 __all__ = [  # the metadata names are re-exported: callers import files and loaders from here
-    "BETA", "DISTRIBUTIONS", "FORMAT", "GAUSSIAN", "METADATA_FILE", "VERSION", "WEIGHTS_FILE",
+    "BETA", "BETAS", "DISTRIBUTIONS", "FORMAT", "GAUSSIAN", "METADATA_FILE", "VERSION", "WEIGHTS_FILE",
     "Policy", "PolicyFileError", "actor_mlp_state", "checkpoint_distribution", "expected_metadata",
     "export_policy", "load_checkpoint", "load_policy", "policy_directory", "read_metadata",
 ]
@@ -116,23 +117,34 @@ def checkpoint_distribution(ckpt: dict, source: str | Path) -> dict:
 def _net(meta: dict) -> torch.nn.Module:
     """The deterministic actor that `meta` describes: MLP, then the distribution's mean."""
     net_meta = meta["network"]
-    if meta.get("distribution", GAUSSIAN) == BETA:
+    distribution = meta.get("distribution", GAUSSIAN)
+    if distribution in BETAS:
         mlp = MLP(net_meta["obs_dim"], [2, net_meta["action_dim"]], net_meta["hidden_dims"],
                   net_meta["activation"])
-        head = BetaDistribution(net_meta["action_dim"], tuple(BETA["action_range"]))
+        head_class, kwargs = resolve_class(distribution)
+        kwargs["action_range"] = tuple(kwargs["action_range"])
+        head = head_class(net_meta["action_dim"], **kwargs)
         return torch.nn.Sequential(mlp, head.as_deterministic_output_module())
     return MLP(net_meta["obs_dim"], net_meta["action_dim"], net_meta["hidden_dims"],
                net_meta["activation"])
 
 
 def export_policy(ckpt_path: str | Path, out_dir: str | Path, action_space: str,
-                  activation: str = "elu") -> Path:
-    """Write policy.pt and policy.json for the checkpoint; all-or-nothing (temp files + rename)."""
+                  activation: str = "elu", beta: dict = BETA) -> Path:
+    """Write policy.pt and policy.json for the checkpoint; all-or-nothing (temp files + rename).
+
+    A Beta actor's weights do not say which of the Betas (`BETAS`) read them: `beta` names it
+    (the run's config.yaml does, salamander_train.checkpoint).
+    """
+    if beta not in BETAS:
+        raise ValueError(f"beta must be one of {BETAS}, got {beta!r}")
     ckpt = load_checkpoint(ckpt_path)
     state = actor_mlp_state(ckpt)
     obs_dim, out_dim, hidden = _hidden_dims(state)
     distribution = checkpoint_distribution(ckpt, ckpt_path)
-    act_dim = out_dim // 2 if distribution == BETA else out_dim
+    if distribution in BETAS:
+        distribution = beta
+    act_dim = out_dim // 2 if distribution in BETAS else out_dim
     meta = expected_metadata(action_space)
     if sum(w for _, w in meta["observation_layout"]) != obs_dim:
         raise PolicyFileError(f"{ckpt_path}: actor input {obs_dim} does not fit the "
@@ -141,7 +153,7 @@ def export_policy(ckpt_path: str | Path, out_dir: str | Path, action_space: str,
                              "activation": activation},
                  "distribution": distribution,
                  "source_checkpoint": Path(ckpt_path).name, "iteration": int(ckpt.get("iter", -1))})
-    if distribution == BETA:  # the deterministic net is Sequential(MLP, mean): keys "0.<layer>"
+    if distribution in BETAS:  # the deterministic net is Sequential(MLP, mean): keys "0.<layer>"
         state = {f"0.{k}": v for k, v in state.items()}
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -22,8 +22,15 @@ METADATA_FILE = "policy.json"
 
 GAUSSIAN = {"class_name": "GaussianDistribution"}
 BETA = {"class_name": "BetaDistribution", "action_range": [-1.0, 1.0]}
-DISTRIBUTIONS: tuple[dict, ...] = (GAUSSIAN, BETA)
-"""The action distributions a policy file may name; files without the field are Gaussian."""
+MODE_BETA = {"class_name": "salamander.beta_mode:ModeBetaDistribution", "action_range": [-1.0, 1.0],
+             "min_concentration": 2.0}
+DISTRIBUTIONS: dict[str, dict] = {"gaussian": GAUSSIAN, "beta": BETA, "mode_beta": MODE_BETA}
+"""The action distributions a policy file may name, by the name a preset gives them (rsl-rl-lib's
+`distribution_cfg` with lists for tuples); files without the field are Gaussian. The two Betas
+have the same network outputs and differ in how they read them (salamander.beta_mode).
+"""
+BETAS: tuple[dict, ...] = (BETA, MODE_BETA)
+"""The distributions whose network outputs two heads per action."""
 
 
 class PolicyFileError(RuntimeError):
@@ -82,6 +89,6 @@ def read_metadata(path: str | Path) -> dict:
     if meta.get("action_space") not in CONTROLLERS:
         raise PolicyFileError(f"{meta_path}: unknown action_space {meta.get('action_space')!r}")
     _compare(meta, expected_metadata(meta["action_space"]), meta_path)
-    if meta.get("distribution", GAUSSIAN) not in DISTRIBUTIONS:
+    if meta.get("distribution", GAUSSIAN) not in DISTRIBUTIONS.values():
         raise PolicyFileError(f"{meta_path}: unknown action distribution {meta['distribution']!r}")
     return meta

@@ -12,6 +12,7 @@ import yaml
 
 from salamander.controllers import CONTROLLERS
 from salamander.policy_io import (
+    BETA,
     METADATA_FILE,
     WEIGHTS_FILE,
     Policy,
@@ -22,6 +23,7 @@ from salamander.policy_io import (
     load_checkpoint,
     load_policy,
 )
+from salamander.policy_metadata import MODE_BETA
 from salamander_train.training_record import write_training_record
 
 ACTION_SPACES: tuple[str, ...] = tuple(CONTROLLERS)
@@ -45,18 +47,31 @@ def checkpoint_action_space(ckpt: dict, source: str | Path) -> str:
                           f"({_obs_dim('phase')}) nor the joint ({_obs_dim('joint')}) observation")
 
 
-def run_activation(ckpt_path: Path) -> str:
-    """The actor activation recorded in the run's config.yaml beside the checkpoint (default elu).
+def _run_network_setting(ckpt_path: Path, key: str, default: str) -> str:
+    """`train.network.<key>` of the run's config.yaml beside the checkpoint, or `default`.
 
-    Checkpoints carry weights only; a run trained with another activation would otherwise export
-    a network that silently computes something else.
+    Checkpoints carry weights only; a run trained with another activation or Beta would otherwise
+    export a network that silently computes something else.
     """
     cfg_file = ckpt_path.parent / "config.yaml"
     try:
         data = yaml.safe_load(cfg_file.read_text())
-        return str(data["train"]["network"]["activation"])
+        return str(data["train"]["network"][key])
     except (OSError, yaml.YAMLError, KeyError, TypeError):
-        return "elu"
+        return default
+
+
+def run_activation(ckpt_path: Path) -> str:
+    """The actor activation the run trained with (default elu)."""
+    return _run_network_setting(ckpt_path, "activation", "elu")
+
+
+def run_beta(ckpt_path: Path) -> dict:
+    """The Beta a Beta actor of the run is read with: `mode_beta` where its config.yaml says so,
+    rsl-rl's Beta otherwise (runs from before the choice existed).
+    """
+    name = _run_network_setting(ckpt_path, "distribution", "beta")
+    return MODE_BETA if name == "mode_beta" else BETA
 
 
 def export_checkpoint(ckpt_path: str | Path, out_dir: str | Path) -> Path:
@@ -66,7 +81,8 @@ def export_checkpoint(ckpt_path: str | Path, out_dir: str | Path) -> Path:
     ckpt_path = Path(ckpt_path)
     ckpt = load_checkpoint(ckpt_path)
     space = checkpoint_action_space(ckpt, ckpt_path)
-    out = export_policy(ckpt_path, out_dir, space, activation=run_activation(ckpt_path))
+    out = export_policy(ckpt_path, out_dir, space, activation=run_activation(ckpt_path),
+                        beta=run_beta(ckpt_path))
     write_training_record(ckpt_path, int(ckpt.get("iter", -1)), out)
     return out
 

@@ -7,6 +7,7 @@ from rsl_rl.utils import resolve_nn_activation
 
 from salamander import config
 from salamander.env import EnvConfig
+from salamander.policy_metadata import BETAS, DISTRIBUTIONS
 from salamander.resources import data_path
 from salamander_train.lr_steps import LearningRateStep, steps_problem
 from salamander_train.shared_backbone import ALGORITHM as SHARED_BACKBONE_PPO
@@ -14,8 +15,6 @@ from salamander_train.shared_backbone import ALGORITHM as SHARED_BACKBONE_PPO
 PRESET_DIR = data_path("config", "train")
 
 
-DISTRIBUTIONS: dict[str, str] = {"gaussian": "GaussianDistribution", "beta": "BetaDistribution"}
-"""The actor's action distributions (rsl-rl-lib classes), by preset name."""
 
 VALUE_NETWORKS: dict[str, str] = {"separate": "PPO", "shared": SHARED_BACKBONE_PPO}
 """The algorithm class (rsl-rl-lib's `algorithm.class_name`) for each critic layout."""
@@ -27,7 +26,9 @@ class NetConfig:
 
     `beta` is rsl-rl's Beta distribution on [-1, 1], the action range that the controller maps to
     omega in [-omega_max, omega_max]: its samples, mean and entropy respect the bound, so the
-    entropy bonus cannot buy spread beyond it. `gaussian` is the unbounded Gaussian with a
+    entropy bonus cannot buy spread beyond it. `mode_beta` is the same Beta read from a mode and a
+    concentration with a floor (salamander.beta_mode), so that the bonus cannot make it uniform,
+    whose mean stands still. `gaussian` is the unbounded Gaussian with a
     state-independent std (`init_std`, optionally bounded by `std_max`) whose samples the
     controller clips.
 
@@ -60,11 +61,11 @@ class NetConfig:
 
     def distribution_cfg(self) -> dict:
         """rsl-rl-lib's `distribution_cfg` of the actor."""
-        if self.distribution == "beta":
-            return {"class_name": DISTRIBUTIONS["beta"], "action_range": (-1.0, 1.0)}
+        chosen = DISTRIBUTIONS[self.distribution]
+        if chosen in BETAS:
+            return {**chosen, "action_range": tuple(chosen["action_range"])}
         upper = 1e6 if self.std_max is None else self.std_max
-        return {"class_name": DISTRIBUTIONS["gaussian"], "init_std": self.init_std,
-                "std_range": (1e-6, upper)}
+        return {**chosen, "init_std": self.init_std, "std_range": (1e-6, upper)}
 
 
 @dataclass(frozen=True)

@@ -1,21 +1,28 @@
 """policy.onnx from `export`: the same deterministic action as the torch policy, and its loader.
 
 Parity is checked on observations the policies see: deterministic rollouts of every repertoire
-gait (22 x 50 control steps = 1,100 observations), for the smoke run's Beta policy and for a
-Gaussian policy (the shipped checkpoint, exported into a temporary directory).
+gait (22 x 50 control steps = 1,100 observations), for the smoke run's Beta policy and for
+two-update runs with the Gaussian and with the mode/concentration Beta (tests/train/conftest.py).
 """
 
 import json
 import shutil
-from pathlib import Path
 
 import numpy as np
 import onnx
 import pytest
-from train_cli import cli
 
 from salamander.gaits import GAITS
-from salamander.policy_io import BETA, GAUSSIAN, METADATA_FILE, WEIGHTS_FILE, PolicyFileError, load_policy
+from salamander.policy_io import (
+    BETA,
+    BETAS,
+    GAUSSIAN,
+    METADATA_FILE,
+    WEIGHTS_FILE,
+    PolicyFileError,
+    load_policy,
+)
+from salamander.policy_metadata import MODE_BETA
 from salamander.policy_onnx import (
     INPUT_NAME,
     ONNX_FILE,
@@ -27,25 +34,6 @@ from salamander.policy_onnx import (
 )
 from salamander_train.rollout import rollout
 
-CPU_PRESET = Path(__file__).resolve().parents[2] / "config" / "train" / "cpu.yaml"
-
-
-@pytest.fixture(scope="module")
-def gaussian_policy(tmp_path_factory) -> Path:
-    """A two-update run of the cpu preset with Gaussian actions, exported."""
-    import yaml
-
-    tmp = tmp_path_factory.mktemp("gaussian")
-    preset = yaml.safe_load(CPU_PRESET.read_text())
-    preset["network"]["distribution"] = "gaussian"
-    (tmp / "gaussian.yaml").write_text(yaml.safe_dump(preset))
-    r = cli("train", "--preset", str(tmp / "gaussian.yaml"), "--iterations", "2", "--num-envs", "4",
-            "--steps-per-env", "8", "--run-dir", str(tmp / "run"))
-    assert r.returncode == 0, r.stderr[-2000:]
-    r = cli("export", "--checkpoint", str(tmp / "run" / "model_1.pt"), "--out", str(tmp / "policy"))
-    assert r.returncode == 0, r.stderr[-2000:]
-    return tmp / "policy"
-
 
 def observations(policy) -> np.ndarray:
     rec = rollout(policy, [g.number for g in GAITS], episodes=1, duration=5.0, seed=3)
@@ -54,7 +42,8 @@ def observations(policy) -> np.ndarray:
     return obs
 
 
-@pytest.mark.parametrize("which, distribution", [("smoke_policy", BETA), ("gaussian_policy", GAUSSIAN)])
+@pytest.mark.parametrize("which, distribution", [
+    ("smoke_policy", BETA), ("gaussian_policy", GAUSSIAN), ("mode_beta_policy", MODE_BETA)])
 def test_onnx_matches_torch_on_rollout_observations(request, which, distribution):
     directory = request.getfixturevalue(which)
     torch_policy = load_policy(directory)
@@ -66,7 +55,7 @@ def test_onnx_matches_torch_on_rollout_observations(request, which, distribution
     assert np.max(np.abs(got - expected)) <= 1e-5
     one = np.concatenate([onnx_policy(o[None]) for o in obs[:50]])  # batch 1, as the node calls it
     assert np.max(np.abs(one - expected[:50])) <= 1e-5
-    if distribution == BETA:  # the Beta mean is inside the graph: actions stay in [-1, 1]
+    if distribution in BETAS:  # the Beta mean is inside the graph: actions stay in [-1, 1]
         assert np.all(np.abs(got) <= 1.0)
 
 
