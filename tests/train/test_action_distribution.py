@@ -11,7 +11,7 @@ from rsl_rl.utils import resolve_class
 
 from salamander import symmetry
 from salamander.constants import ACTION_DIM
-from salamander_train.presets import load_preset
+from salamander_train.presets import NetConfig, load_preset
 
 ACTION_MATRICES = [torch.tensor(symmetry.action_matrix(g), dtype=torch.float32) for g in symmetry.GROUP]
 
@@ -34,8 +34,10 @@ def test_presets_use_the_bounded_beta_distribution():
         assert tuple(dist.action_range) == (-1.0, 1.0)
 
 
-def test_samples_and_the_deterministic_action_stay_within_the_bound():
-    dist = _distribution()
+@pytest.mark.parametrize("distribution", ["beta", "mode_beta"])
+def test_samples_and_the_deterministic_action_stay_within_the_bound(distribution):
+    dist_class, kwargs = resolve_class(NetConfig(distribution=distribution).distribution_cfg())
+    dist = dist_class(ACTION_DIM, **kwargs)
     torch.manual_seed(0)
     raw = _raw(torch.randn(4000, ACTION_DIM) * 6.0, torch.randn(4000, ACTION_DIM) * 6.0)
     dist.update(raw)
@@ -44,6 +46,7 @@ def test_samples_and_the_deterministic_action_stay_within_the_bound():
     mean = dist.deterministic_output(raw)
     assert mean.min() > -1.0 and mean.max() < 1.0
     torch.testing.assert_close(mean, dist.mean)
+    torch.testing.assert_close(dist.as_deterministic_output_module()(raw), mean)  # what export runs
 
 
 def test_log_probability_is_the_rescaled_beta_density():

@@ -1,6 +1,7 @@
 """The mode/concentration Beta (`network.distribution: mode_beta`): hand-computed parameters, no
 uniform and a live mode gradient where rsl-rl's Beta has neither, a correct density, the mirror
-maps, and an exported policy that acts as the training actor does.
+maps, and an exported policy that acts as the training actor does (the bound:
+test_action_distribution.py).
 """
 
 import math
@@ -59,19 +60,13 @@ def test_the_bonus_cannot_make_it_uniform_and_the_mode_keeps_its_gradient():
     assert flat.grad.abs().max().item() < 1e-20
 
 
-def test_samples_and_the_deterministic_action_stay_within_the_bound():
+def test_the_concentration_never_falls_under_its_floor():
     torch.manual_seed(0)
     dist = ModeBetaDistribution(ACTION_DIM)
-    raw = torch.stack([torch.randn(4000, ACTION_DIM) * 8, torch.randn(4000, ACTION_DIM) * 8], dim=-2)
-    dist.update(raw)
-    samples = dist.sample()
-    assert samples.min() >= -1.0 and samples.max() <= 1.0
-    mean = dist.deterministic_output(raw)
-    assert mean.min() > -1.0 and mean.max() < 1.0
-    torch.testing.assert_close(mean, dist.mean)
-    torch.testing.assert_close(dist.as_deterministic_output_module()(raw), mean)
+    dist.update(torch.stack([torch.randn(4000, ACTION_DIM) * 8, torch.randn(4000, ACTION_DIM) * 8], dim=-2))
     a, b = dist.params
-    assert (a + b).min().item() >= 4.0 - 1e-6  # the floor: alpha + beta - 2 >= 2
+    assert (a + b).min().item() >= 4.0 - 1e-6  # alpha + beta - 2 >= 2
+    assert min(a.min().item(), b.min().item()) >= 1.0  # unimodal (1 where sigmoid rounds to 0 or 1)
 
 
 def test_log_probability_is_the_rescaled_beta_density():
