@@ -13,6 +13,8 @@ import yaml
 from salamander.controllers import CONTROLLERS
 from salamander.policy_io import (
     BETA,
+    BETAS,
+    DISTRIBUTIONS,
     METADATA_FILE,
     WEIGHTS_FILE,
     Policy,
@@ -23,7 +25,6 @@ from salamander.policy_io import (
     load_checkpoint,
     load_policy,
 )
-from salamander.policy_metadata import MODE_BETA
 from salamander_train.training_record import write_training_record
 
 ACTION_SPACES: tuple[str, ...] = tuple(CONTROLLERS)
@@ -70,8 +71,8 @@ def run_beta(ckpt_path: Path) -> dict:
     """The Beta a Beta actor of the run is read with: `mode_beta` where its config.yaml says so,
     rsl-rl's Beta otherwise (runs from before the choice existed).
     """
-    name = _run_network_setting(ckpt_path, "distribution", "beta")
-    return MODE_BETA if name == "mode_beta" else BETA
+    chosen = DISTRIBUTIONS.get(_run_network_setting(ckpt_path, "distribution", "beta"))
+    return chosen if chosen in BETAS else BETA
 
 
 def export_checkpoint(ckpt_path: str | Path, out_dir: str | Path) -> Path:
