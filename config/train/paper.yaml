@@ -3,7 +3,7 @@
 notes:
   batch: "140 envs x 300 steps = 42,000 transitions per update (the paper's batch size)"
   iterations: "100,000 training episodes / 140 envs, rounded up: 715 updates"
-  distribution: "Beta on [-1, 1] (rsl-rl-lib's BetaDistribution): the paper bounds omega to [-pi/2, pi/2] and keeps the entropy bonus 0.01; a Gaussian clipped at the bound lets that bonus grow the std without limit (docs/TRAINING.md)"
+  distribution: "a Beta on [-1, 1] read from its mode and a floored concentration (mode_beta, a subclass of rsl-rl-lib's BetaDistribution): the paper bounds omega to [-pi/2, pi/2] and keeps the entropy bonus 0.01; a Gaussian clipped at the bound lets that bonus grow the std without limit, and rsl-rl's own Beta lets it reach the uniform, whose mean action is 0 (docs/TRAINING.md)"
   value_network: "shared: the critic is the actor's hidden layers with its own one-unit output layer, as the paper's Implementation Details say (salamander_train/shared_backbone.py)"
 env:
   num_envs: 140
@@ -14,7 +14,7 @@ env:
 network:
   hidden_dims: [1024, 512, 256]
   activation: elu
-  distribution: beta
+  distribution: mode_beta
   value_network: shared
 ppo:
   num_learning_epochs: 20

@@ -56,5 +56,5 @@ def gaussian_policy(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def mode_beta_policy(tmp_path_factory) -> Path:
-    return exported_run(tmp_path_factory, "mode_beta")
+def beta_policy(tmp_path_factory) -> Path:
+    return exported_run(tmp_path_factory, "beta")

@@ -10,15 +10,16 @@ import torch
 from rsl_rl.utils import resolve_class
 
 from salamander import symmetry
+from salamander.beta_mode import ModeBetaDistribution
 from salamander.constants import ACTION_DIM
 from salamander_train.presets import NetConfig, load_preset
 
 ACTION_MATRICES = [torch.tensor(symmetry.action_matrix(g), dtype=torch.float32) for g in symmetry.GROUP]
 
 
-def _distribution(name: str = "cpu"):
-    cfg = load_preset(name)
-    dist_class, kwargs = resolve_class(cfg.network.distribution_cfg())
+def _distribution(distribution: str = "beta"):
+    """rsl-rl's Beta (`beta`), the one whose raw heads these tests write, or another by name."""
+    dist_class, kwargs = resolve_class(NetConfig(distribution=distribution).distribution_cfg())
     return dist_class(ACTION_DIM, **kwargs)
 
 
@@ -27,17 +28,17 @@ def _raw(alpha_raw: torch.Tensor, beta_raw: torch.Tensor) -> torch.Tensor:
     return torch.stack([alpha_raw, beta_raw], dim=-2)
 
 
-def test_presets_use_the_bounded_beta_distribution():
+def test_presets_use_the_mode_beta_distribution_on_the_action_bound():
     for name in ("cpu", "paper"):
-        dist = _distribution(name)
-        assert dist.__class__.__name__ == "BetaDistribution"
+        dist_class, kwargs = resolve_class(load_preset(name).network.distribution_cfg())
+        dist = dist_class(ACTION_DIM, **kwargs)
+        assert isinstance(dist, ModeBetaDistribution)
         assert tuple(dist.action_range) == (-1.0, 1.0)
 
 
 @pytest.mark.parametrize("distribution", ["beta", "mode_beta"])
 def test_samples_and_the_deterministic_action_stay_within_the_bound(distribution):
-    dist_class, kwargs = resolve_class(NetConfig(distribution=distribution).distribution_cfg())
-    dist = dist_class(ACTION_DIM, **kwargs)
+    dist = _distribution(distribution)
     torch.manual_seed(0)
     raw = _raw(torch.randn(4000, ACTION_DIM) * 6.0, torch.randn(4000, ACTION_DIM) * 6.0)
     dist.update(raw)

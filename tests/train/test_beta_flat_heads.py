@@ -35,12 +35,13 @@ def test_a_rollout_stands_still_when_its_legs_stop_over_the_last_window(script):
     assert script.stopped_rollouts(omega, window=5) == 1  # robot 2's window reaches a moving step
 
 
-def test_it_reports_a_trained_beta_checkpoint(script, smoke_checkpoint, capsys):
-    assert script.main([str(smoke_checkpoint), "--episodes", "1", "--duration", "0.5"]) == 0
+def test_it_reports_a_trained_beta_checkpoint(script, beta_policy, capsys):
+    checkpoint = beta_policy.parent / "run" / "model_1.pt"
+    assert script.main([str(checkpoint), "--episodes", "1", "--duration", "0.5"]) == 0
     line = capsys.readouterr().out
     assert "one head flat" in line and "of 22 rollouts stand still" in line
 
 
-def test_a_policy_read_with_another_distribution_is_refused(script, mode_beta_policy, capsys):
-    assert script.main([str(mode_beta_policy), "--episodes", "1", "--duration", "0.5"]) == 2
+def test_a_checkpoint_read_with_another_distribution_is_refused(script, smoke_checkpoint, capsys):
+    assert script.main([str(smoke_checkpoint), "--episodes", "1", "--duration", "0.5"]) == 2
     assert "not read with rsl-rl's Beta" in capsys.readouterr().err

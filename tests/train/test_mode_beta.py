@@ -100,13 +100,14 @@ def test_a_floor_that_is_not_positive_is_refused():
         ModeBetaDistribution(ACTION_DIM, min_concentration=0.0)
 
 
-def test_the_exported_policy_acts_as_the_training_actor(mode_beta_policy):
-    """The run's config.yaml says mode_beta, so export reads the Beta heads the same way: the
-    deployed action equals the training actor's mean, and differs from rsl-rl's Beta reading.
+def test_the_exported_policy_acts_as_the_training_actor(smoke_policy, smoke_checkpoint):
+    """The run's config.yaml says mode_beta (the cpu preset's), so export reads the Beta heads
+    the same way: the deployed action equals the training actor's mean, and differs from rsl-rl's
+    Beta reading.
     """
-    policy = load_policy(mode_beta_policy)
+    policy = load_policy(smoke_policy)
     assert policy.metadata["distribution"] == MODE_BETA
-    ckpt = load_checkpoint(mode_beta_policy.parent / "run" / "model_1.pt")
+    ckpt = load_checkpoint(smoke_checkpoint)
     state = {k[len("mlp."):]: v for k, v in ckpt["actor_state_dict"].items() if k.startswith("mlp.")}
     meta = policy.metadata["network"]
     mlp = MLP(meta["obs_dim"], [2, ACTION_DIM], meta["hidden_dims"], meta["activation"])

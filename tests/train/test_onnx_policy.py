@@ -1,8 +1,9 @@
 """policy.onnx from `export`: the same deterministic action as the torch policy, and its loader.
 
 Parity is checked on observations the policies see: deterministic rollouts of every repertoire
-gait (22 x 50 control steps = 1,100 observations), for the smoke run's Beta policy and for
-two-update runs with the Gaussian and with the mode/concentration Beta (tests/train/conftest.py).
+gait (22 x 50 control steps = 1,100 observations), for the smoke run's policy (the cpu preset's
+mode/concentration Beta) and for two-update runs with the Gaussian and with rsl-rl's Beta
+(tests/train/conftest.py).
 """
 
 import json
@@ -43,7 +44,7 @@ def observations(policy) -> np.ndarray:
 
 
 @pytest.mark.parametrize("which, distribution", [
-    ("smoke_policy", BETA), ("gaussian_policy", GAUSSIAN), ("mode_beta_policy", MODE_BETA)])
+    ("smoke_policy", MODE_BETA), ("gaussian_policy", GAUSSIAN), ("beta_policy", BETA)])
 def test_onnx_matches_torch_on_rollout_observations(request, which, distribution):
     directory = request.getfixturevalue(which)
     torch_policy = load_policy(directory)
