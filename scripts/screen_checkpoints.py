@@ -51,9 +51,9 @@ def main(argv: list[str] | None = None) -> int:
     commands = [Command.from_gait(g.number) for g in GAITS]
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
-    print("| update | eval seed | bar | gaits passed | failed | max dev. [deg] | quality | "
-          "min mean leg cov. | gaits 1-2 min leg cov. | gaits 1-2 max rev. [1/s] |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| update | eval seed | bar | gaits passed | failed | max dev. [deg] | max body-frame err. [deg] | "
+          "quality | min mean leg cov. | gaits 1-2 min leg cov. | gaits 1-2 max rev. [1/s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for update, path in found:
         for seed in seeds:
             out = None if args.out is None else args.out / f"{path.stem}.seed{seed}.json"
@@ -67,7 +67,8 @@ def main(argv: list[str] | None = None) -> int:
             failed = ",".join(map(str, s["failed_gaits"])) or "-"
             print(f"| {update} | {seed} | {'MET' if s['meets_bar'] else 'not met'} | "
                   f"{s['gaits_passed']}/{s['gaits_judged']} | {failed} | "
-                  f"{_fmt(s['max_deviation_angle_deg'], 1)} | {'MET' if s['quality_met'] else 'not met'} | "
+                  f"{_fmt(s['max_deviation_angle_deg'], 1)} | {_fmt(s['max_body_direction_error_deg'], 1)} | "
+                  f"{'MET' if s['quality_met'] else 'not met'} | "
                   f"{_fmt(s['min_mean_leg_coverage'], 2)} | {_fmt(s['sweep_min_leg_coverage'], 2)} | "
                   f"{_fmt(s['sweep_max_reversals_per_s'], 2)} |", flush=True)
     return 0

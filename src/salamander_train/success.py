@@ -102,11 +102,17 @@ def quality_block(results: list[tuple[Command, dict]]) -> dict:
 def bar_summary(doc: dict) -> dict:
     """One line's worth of an `eval` JSON (`doc`): how many gaits pass, how close the worst
     ones are to the bar, and the gait-quality extremes; what picking a checkpoint needs.
+
+    The largest body-frame direction error goes with the deviation angle because a gait that
+    walks off psi* in its own frame can still pass a shorter rollout when a slow yaw bends its
+    path back; the body-frame error does not depend on the rollout's length.
     """
     success, quality = doc["success"], doc["success"]["gait_quality"]
     entries = {g["gait"]: g for g in doc["gaits"]}
-    deviations = [_mean(entries[g["gait"]], "deviation_angle_deg") for g in success["gaits"]
-                  if "deviation_angle" in g["checks"]]
+    translational = [g["gait"] for g in success["gaits"] if "deviation_angle" in g["checks"]]
+    deviations = [_mean(entries[n], "deviation_angle_deg") for n in translational]
+    body_errors = [abs(_mean(entries[n], "body_direction_error_deg")) for n in translational
+                   if entries[n].get("body_direction_error_deg") is not None]
     coverage = {n: [v["mean"] for v in e["leg_coverage"].values()]
                 for n, e in entries.items() if e.get("leg_coverage") is not None}
     sweep = [n for n in SWEEP_GAITS if n in coverage]
@@ -118,6 +124,7 @@ def bar_summary(doc: dict) -> dict:
         "quality_met": quality["passed"],
         "quality_failed_gaits": quality["failed_gaits"],
         "max_deviation_angle_deg": max(deviations, default=None),
+        "max_body_direction_error_deg": max(body_errors, default=None),
         "min_mean_leg_coverage": min((sum(c) / len(c) for c in coverage.values()), default=None),
         "sweep_min_leg_coverage": min((min(coverage[n]) for n in sweep), default=None),
         "sweep_max_reversals_per_s": max((max(v["mean"] for v in entries[n]["leg_reversals_per_s"].values())

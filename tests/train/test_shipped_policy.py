@@ -11,6 +11,7 @@ import pytest
 
 from salamander.policy_io import METADATA_FILE, load_policy
 from salamander_train import metrics
+from salamander_train.evaluate import evaluate
 from salamander_train.rollout import Command, rollout
 from salamander_train.success import MAX_SWEEP_REVERSALS_PER_S, MIN_SWEEP_COVERAGE
 
@@ -30,6 +31,17 @@ def test_shipped_policy_follows_forward_backward_and_clockwise():
     assert np.all(disp[back, 0] < -0.1), f"gait 2 should move backward: dx = {disp[back, 0]}"
     yaw = metrics.net_yaw_change(rec.pose)
     assert np.all(yaw[cw] < 0.0), f"gait 5 should turn clockwise: yaw change = {yaw[cw]}"
+
+
+@pytest.mark.shipped_policy
+def test_shipped_policy_meets_the_heading_bar_on_forward_backward_and_rotation():
+    """The success bar's own checks (deviation angle <= 10 deg and speed >= 0.02 m/s on gaits
+    1-2; drift <= 0.25 m and |yaw rate| >= 0.05 rad/s of the commanded sign on gaits 5-6) over
+    two 60 s rollouts."""
+    commands = [Command.from_gait(n) for n in (1, 2, 5, 6)]
+    doc = evaluate(str(SHIPPED), commands, episodes=2, duration=60.0, seed=0)
+    failed = {g["gait"]: g["checks"] for g in doc["success"]["gaits"] if not g["passed"]}
+    assert not failed, f"gaits off the heading bar (check: passed): {failed}"
 
 
 @pytest.mark.shipped_policy
