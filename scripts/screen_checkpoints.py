@@ -51,8 +51,9 @@ def main(argv: list[str] | None = None) -> int:
     commands = [Command.from_gait(g.number) for g in GAITS]
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
-    print("| update | eval seed | bar | gaits passed | failed | max dev. [deg] | max body-frame err. [deg] | "
-          "quality | min mean leg cov. | gaits 1-2 min leg cov. | gaits 1-2 max rev. [1/s] |")
+    print("| update | eval seed | bar | gaits passed | failed | max dev. [deg] | "
+          "max rms body-frame err. [deg] | quality | min mean leg cov. | gaits 1-2 min leg cov. | "
+          "gaits 1-2 max rev. [1/s] |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for update, path in found:
         for seed in seeds:

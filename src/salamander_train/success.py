@@ -9,6 +9,8 @@ leg sweeps its phase circle (coverage over the last T*) without reversing, and o
 the legs cover most of it; a policy that meets the headings by chattering its legs fails here.
 """
 
+import math
+
 from salamander.gaits import GAITS
 from salamander_train.rollout import Command
 
@@ -37,6 +39,11 @@ QUALITY_CRITERIA = {
 
 def _mean(entry: dict, key: str) -> float:
     return entry[key]["mean"]
+
+
+def _root_mean_square(summary: dict) -> float:
+    """sqrt(mean of x^2) over the rollouts from their mean and population std."""
+    return math.hypot(summary["mean"], summary["std"])
 
 
 def gait_checks(command: Command, entry: dict) -> dict[str, bool] | None:
@@ -105,13 +112,15 @@ def bar_summary(doc: dict) -> dict:
 
     The largest body-frame direction error goes with the deviation angle because a gait that
     walks off psi* in its own frame can still pass a shorter rollout when a slow yaw bends its
-    path back; the body-frame error does not depend on the rollout's length.
+    path back; the body-frame error does not depend on the rollout's length. It is the root mean
+    square over the rollouts, since a gait with two mirror-image forms (+40 deg in one rollout,
+    -40 deg in the next) has a signed mean near zero.
     """
     success, quality = doc["success"], doc["success"]["gait_quality"]
     entries = {g["gait"]: g for g in doc["gaits"]}
     translational = [g["gait"] for g in success["gaits"] if "deviation_angle" in g["checks"]]
     deviations = [_mean(entries[n], "deviation_angle_deg") for n in translational]
-    body_errors = [abs(_mean(entries[n], "body_direction_error_deg")) for n in translational
+    body_errors = [_root_mean_square(entries[n]["body_direction_error_deg"]) for n in translational
                    if entries[n].get("body_direction_error_deg") is not None]
     coverage = {n: [v["mean"] for v in e["leg_coverage"].values()]
                 for n, e in entries.items() if e.get("leg_coverage") is not None}

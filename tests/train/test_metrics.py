@@ -231,16 +231,18 @@ def test_gait_quality_skips_joint_space_policies():
 
 
 def test_bar_summary_of_a_screen_line():
-    """Gait 1 sweeps 18 deg off in its body frame, gait 3 walks 12 deg off on two legs, gait 5
-    turns: one heading and one gait-quality failure, the worst deviation 12 deg, the worst
-    body-frame error |-18| deg (gait 1, which passes its heading), the lowest mean coverage
+    """Gait 1 sweeps 18 deg off in its body frame, gait 3 walks 12 deg off on two legs in two
+    mirror-image forms (body-frame error mean 12, std 16 over the rollouts), gait 5 turns: one
+    heading and one gait-quality failure, the worst deviation 12 deg, the worst body-frame error
+    the root mean square of gait 3, sqrt(12^2 + 16^2) = 20 deg, the lowest mean coverage
     (0.1 + 0.1 + 0.9 + 0.9) / 4 = 0.5."""
+    lateral = _entry(angle=12.0, speed=0.03) | {"body_direction_error_deg": {"mean": 12.0, "std": 16.0}}
     rows = {1: (_entry(angle=4.0, speed=0.1, body=-18.0), (0.98, 0.95, 0.97, 0.96), (0.0, 0.1, 0.0, 0.05)),
-            3: (_entry(angle=12.0, speed=0.03, body=5.0), (0.1, 0.1, 0.9, 0.9), (0.4, 0.4, 0.0, 0.0)),
+            3: (lateral, (0.1, 0.1, 0.9, 0.9), (0.4, 0.4, 0.0, 0.0)),
             5: (_entry(dist=0.1, yaw=-0.2), (0.9, 0.9, 0.9, 0.9), (0.0, 0.0, 0.0, 0.0))}
     results = [(Command.from_gait(n), {**e, **_quality(c, r)}) for n, (e, c, r) in rows.items()]
     doc = {"gaits": [{"gait": c.gait, **e} for c, e in results], "success": success_block(results)}
     assert bar_summary(doc) == {
         "meets_bar": False, "gaits_passed": 2, "gaits_judged": 3, "failed_gaits": [3],
         "quality_met": False, "quality_failed_gaits": [3], "max_deviation_angle_deg": 12.0,
-        "max_body_direction_error_deg": 18.0, "min_mean_leg_coverage": 0.5, "sweep_min_leg_coverage": 0.95, "sweep_max_reversals_per_s": 0.1}
+        "max_body_direction_error_deg": 20.0, "min_mean_leg_coverage": 0.5, "sweep_min_leg_coverage": 0.95, "sweep_max_reversals_per_s": 0.1}
