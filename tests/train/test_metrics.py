@@ -245,4 +245,5 @@ def test_bar_summary_of_a_screen_line():
     assert bar_summary(doc) == {
         "meets_bar": False, "gaits_passed": 2, "gaits_judged": 3, "failed_gaits": [3],
         "quality_met": False, "quality_failed_gaits": [3], "max_deviation_angle_deg": 12.0,
-        "max_body_direction_error_deg": 20.0, "min_mean_leg_coverage": 0.5, "sweep_min_leg_coverage": 0.95, "sweep_max_reversals_per_s": 0.1}
+        "max_body_direction_error_deg": 20.0, "min_mean_leg_coverage": 0.5,
+        "sweep_min_leg_coverage": 0.95, "sweep_max_reversals_per_s": 0.1}
