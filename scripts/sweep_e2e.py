@@ -28,6 +28,8 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from salamander_train.experiments.record import PRESET_PARTS
+
 ROOT = Path(__file__).resolve().parents[1]
 GAITS = (1, 2, 5, 6)
 MIN_SPEED = 0.02  # [m/s] gaits 1-2, the success bar's translational minimum
@@ -92,6 +94,7 @@ def summarise(weight: float, run: Path, checkpoint: str, evaluation: dict) -> di
         "rotational_yaw_rate_rps": turning,
         "mean_cumulative_reward": sum(gaits[g]["cumulative_reward"] for g in gaits) / len(gaits),
         "moves": bool(moves),
+        "settings": {part: config[part] for part in PRESET_PARTS if part in config},
     }
 
 

@@ -25,7 +25,8 @@ def run(tmp_path) -> Path:
     run = tmp_path / "w0.05"
     run.mkdir()
     (run / "config.yaml").write_text(yaml.safe_dump(
-        {"train": {"env": {"num_envs": 64}, "runner": {"num_steps_per_env": 50}}}))  # fmt: skip
+        {"train": {"env": {"num_envs": 64}, "runner": {"num_steps_per_env": 50},
+                   "network": {"distribution": "mode_beta"}, "ppo": {"learning_rate": 5e-4}}}))  # fmt: skip
     sessions = [{"wall_clock_s_this_session": 100.25}, {"wall_clock_s_this_session": 50.0}]
     (run / "sessions.jsonl").write_text("".join(json.dumps(s) + "\n" for s in sessions))
     return run
@@ -42,6 +43,7 @@ def test_a_moving_candidate_is_summarised_from_its_eval_and_sessions(run):
     assert row["mean_cumulative_reward"] == pytest.approx(5.0)
     assert row["moves"] is True
     assert row["gaits"]["5"]["deviation_distance_m"] == 0.3 and row["gaits"]["1"]["deviation_distance_m"] is None
+    assert row["settings"] == {"network": {"distribution": "mode_beta"}, "ppo": {"learning_rate": 5e-4}}
 
 
 @pytest.mark.parametrize("gait, speed, yaw", [(2, 0.01, 0.0), (5, 0.0, 0.2), (6, 0.0, 0.04)])

@@ -390,3 +390,23 @@ def test_a_changed_list_setting_is_named_too(tmp_path):
     header = write_report(root, tmp_path / "REPORT.md").read_text().split("\n## 1.")[0]
     assert (f"**`ours_seed0` trained with the `cpu` preset as it was then: network.hidden_dims "
             f"[64, 64] (the preset now: {now['network']['hidden_dims']!r}).") in header
+
+
+def test_a_sweep_run_with_an_earlier_preset_says_so(tmp_path):
+    """The sweep's candidates keep their runs' network and PPO settings; where the preset has
+    changed since, the sweep section says under which settings the weight was chosen.
+    """
+    now = dataclasses.asdict(load_preset("cpu"))
+    sweep = json.loads(json.dumps(SWEEP))
+    sweep["candidates"][0]["settings"] = {"network": now["network"], "ppo": now["ppo"] | {"learning_rate": 5e-3}}
+    sweep["candidates"][1]["settings"] = {"network": now["network"], "ppo": now["ppo"]}
+    root = build(tmp_path / "exp", sweep=sweep)
+    section = _section(write_report(root, tmp_path / "docs" / "REPORT.md").read_text(), "9.")
+    assert (f"The candidates with weight(s) 0.2 trained with the `cpu` preset as it was then: "
+            f"ppo.learning_rate 0.005 (the preset now: {now['ppo']['learning_rate']!r}); the weight was "
+            "chosen under that setting.") in section
+    assert section.count("as it was then") == 1
+
+
+def test_a_sweep_without_settings_makes_no_claim_about_them(two_seeds):
+    assert "as it was then" not in _section(two_seeds[1], "9.")

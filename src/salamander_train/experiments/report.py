@@ -45,6 +45,7 @@ from salamander_train.experiments import paper_values as pv
 from salamander_train.experiments import report_figs as figure_sections
 from salamander_train.experiments.analysis import SeedStat
 from salamander_train.experiments.data import E2E_SWEEP, Record, RecordError, load_records, load_sweep
+from salamander_train.experiments.record import preset_drift
 from salamander_train.experiments.text import (
     PAPER_ENV_STEPS,
     SPREAD_RULE,
@@ -53,6 +54,7 @@ from salamander_train.experiments.text import (
     causes,
     compare,
     difference,
+    drift_text,
     missing_note,
     preset_drift_notes,
     protocol_notes,
@@ -381,6 +383,7 @@ def _sweep_text(sweep: dict, groups: Groups, used: set[float]) -> list[str]:
             "rule above, applied to the candidate's gaits. Rule of the choice, as recorded: "
             f"{sweep['rule'].rstrip('.')}.",
             f"Chosen smoothness weight: {sweep['chosen_smoothness_weight']:g}."]
+    text += _sweep_drift_text(sweep)
     stale = [f"{c['smoothness_weight']:g}" for c in sweep["candidates"]
              if "moves" in c and bool(c["moves"]) != _candidate_moves(c)]
     if stale:
@@ -394,6 +397,20 @@ def _sweep_text(sweep: dict, groups: Groups, used: set[float]) -> list[str]:
         text.append("No candidate moves by that rule: the sweep found no smoothness weight at which E2E "
                     "walks within its budget.")
     return text
+
+
+def _sweep_drift_text(sweep: dict) -> list[str]:
+    """Where the candidates trained with network or PPO settings their preset no longer has: the
+    weight was chosen under those, which a reader of today's preset would not assume.
+    """
+    preset = sweep.get("preset", "?")
+    by_text: dict[str, list[str]] = {}
+    for c in sweep["candidates"]:
+        if (settings := c.get("settings")) and (drift := preset_drift(settings, preset)):
+            by_text.setdefault(drift_text(drift), []).append(f"{c['smoothness_weight']:g}")
+    return [f"The candidates with weight(s) {', '.join(weights)} trained with the `{preset}` preset as "
+            f"it was then: {text}; the weight was chosen under that setting."
+            for text, weights in by_text.items()]
 
 
 def _sweep_section(groups: Groups, sweep: dict | None, root: Path) -> str:

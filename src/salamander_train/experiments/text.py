@@ -149,12 +149,15 @@ def preset_drift_notes(records: Sequence[Record]) -> list[str]:
         preset = r.manifest["training"]["preset"]
         if (train := r.config.get("train")) and (drift := preset_drift(train, preset)):
             # The text itself groups the records: settings may be lists, which cannot be keys.
-            text = "; ".join(f"{k} {then!r} (the preset now: {now!r})"
-                             for k, (then, now) in sorted(drift.items()))
-            runs.setdefault((preset, text), []).append(f"`{r.path.name}`")
+            runs.setdefault((preset, drift_text(drift)), []).append(f"`{r.path.name}`")
     return [f"{', '.join(names)} trained with the `{preset}` preset as it was then: {text}. "
             "Their numbers describe that setting."
             for (preset, text), names in runs.items()]
+
+
+def drift_text(drift: dict[str, tuple[object, object]]) -> str:
+    """A preset_drift result in words: "ppo.learning_rate 0.0003 (the preset now: 0.0005); ..."."""
+    return "; ".join(f"{k} {then!r} (the preset now: {now!r})" for k, (then, now) in sorted(drift.items()))
 
 
 def sentences(parts: Sequence[str]) -> str:
