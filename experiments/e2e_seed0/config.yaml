@@ -28,7 +28,7 @@ train:
     - 128
     - 64
     activation: elu
-    distribution: beta
+    distribution: mode_beta
     init_std: 1.0
     std_max: null
     value_network: separate
@@ -40,10 +40,11 @@ train:
     lam: 0.95
     value_loss_coef: 1.0
     entropy_coef: 0.01
-    learning_rate: 0.0003
+    learning_rate: 0.0005
     max_grad_norm: 1.0
     schedule: fixed
     desired_kl: 0.01
+    learning_rate_steps: []
   runner:
     num_steps_per_env: 50
     max_iterations: 4001
@@ -59,12 +60,19 @@ train:
     value_network: 'separate actor and critic MLPs (rsl-rl''s default) instead of
       the paper''s shared backbone: with a shared backbone none of seeds 0-3 swept
       every leg in 250 updates, with separate networks two did (docs/TRAINING.md)'
-    learning_rate: '3e-4 instead of 1e-3: the paper''s rate goes with batches 13 times
-      larger; scaled by the square root of the batch it is 2.8e-4, and with it five
-      of six seeds sweep every leg on forward against two with 1e-3'
+    learning_rate: '5e-4 instead of 1e-3: the paper''s rate goes with batches 13 times
+      larger (scaled by the square root of the batch it is 2.8e-4); with rsl-rl''s
+      Beta, 3e-4 swept every leg on forward in five of six seeds against two with
+      1e-3 but moved the lateral gaits about a thousand updates later; 5e-4 with mode_beta
+      sweeps every leg from update 250 (seed 0)'
     iterations: '4,001 updates (12.8 M control steps) instead of 100,000 episodes
-      (30 M steps): with 3e-4 the lateral, diagonal and oblique gaits reach their
-      headings after about 3,000 updates'
+      (30 M steps): the sideways gaits are the last to reach their headings'
+    distribution: 'mode_beta instead of rsl-rl''s Beta: rsl-rl''s Beta collapses to
+      the uniform (mean action 0, no gradient) late in runs with 5e-4 or 1e-3; mode_beta
+      keeps the widest Beta at Beta(2, 2) (docs/TRAINING.md)'
+    threads: '1: a run repeats bit for bit only at a fixed torch thread count, and
+      one thread is the count the preset''s seed-0 run was measured with; it leaves
+      the other core to the sim graph or an eval'
 robot:
   scene: scene.xml
   timestep: 0.005
