@@ -3,7 +3,9 @@
 
 Each checkpoint is rolled out on one gait (as `eval` does: random initial phases, deterministic
 policy) in the physics of config/robot.yaml and in each `--variant` of it, which changes only
-the named fields: the floor's `ground_friction`, `mass_scale`, or a servo field as `servo.kp`.
+the named fields: the floor's `ground_friction`, `mass_scale`, the physics `timestep` (a divisor
+of the 0.1 s control period: how coarse a step still gives the same gait), or a servo field as
+`servo.kp`.
 Printed per variant and policy: speed, the paper's cumulative reward in 25 s, mean leg coverage
 over the last T*, and the most direction reversals per second of any leg. A gait that only pays
 with one model is a property of that model, not of the method: this is how to tell, before the
@@ -24,12 +26,13 @@ import sys
 import numpy as np
 
 from salamander import config
-from salamander.robot import RobotConfig, ServoConfig, load_robot_config
+from salamander.constants import CTRL_DT
+from salamander.robot import Robot, RobotConfig, ServoConfig, load_robot_config
 from salamander_train.checkpoint import load_any
 from salamander_train.evaluate import REWARD_WINDOW_S, summarize
 from salamander_train.rollout import Command, rollout
 
-ROBOT_FIELDS = ("ground_friction", "mass_scale")
+ROBOT_FIELDS = ("ground_friction", "mass_scale", "timestep")
 SERVO_FIELDS = tuple(f.name for f in dataclasses.fields(ServoConfig))
 VARIANT_KEYS = ROBOT_FIELDS + tuple(f"servo.{name}" for name in SERVO_FIELDS)
 
@@ -52,7 +55,12 @@ def physics_variant(text: str, base: RobotConfig) -> tuple[str, RobotConfig]:
             raise ValueError(f"--variant {text!r}: {key} must be a number, got {value!r}") from None
         section, _, name = key.rpartition(".")
         (data[section] if section else data)[name] = number
-    return text, config.from_dict(RobotConfig, data, f"--variant {text!r}")
+    variant = config.from_dict(RobotConfig, data, f"--variant {text!r}")
+    try:
+        Robot(variant).n_substeps(CTRL_DT)
+    except config.ConfigError as err:
+        raise ValueError(f"--variant {text!r}: {err}") from None
+    return text, variant
 
 
 def gait_figures(entry: dict) -> dict[str, float]:

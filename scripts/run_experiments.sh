@@ -24,7 +24,7 @@
 #   PRESET=cpu          training preset (cpu or paper; paper needs a GPU-sized budget)
 #   ITERATIONS=601      updates per run, the same for every method; the record is model_<ITERATIONS-1>.pt
 #   METHODS="ours wo_cov wo_aug e2e"
-#   E2E_TRAIN_ARGS=     extra `train` words for E2E only, e.g. "--smoothness-weight 0.01" (the sweep's choice)
+#   E2E_TRAIN_ARGS=     extra `train` words for E2E only, e.g. "--smoothness-weight 0.003" (the sweep's choice)
 #   RUNS=runs           where run directories go (runs/<preset>_<variant>_seed<N>, as `train` names them)
 #   EXPERIMENTS=experiments
 #   REPORT=docs/REPORT.md

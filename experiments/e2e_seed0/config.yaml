@@ -6,7 +6,7 @@ train:
     episode_steps: 300
     action_space: joint
     coverage_reward: true
-    smoothness_weight: 0.01
+    smoothness_weight: 0.003
     reset_height: 0.11
     settle_time: 0.3
     reward:

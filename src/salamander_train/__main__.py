@@ -39,17 +39,19 @@ def _configured(args: argparse.Namespace) -> "TrainConfig":
 
 
 def _train(args: argparse.Namespace) -> None:
+    from salamander.robot import load_robot_config
     from salamander_train.distributed import world_from_env
     from salamander_train.train import train
 
     cfg = _configured(args)
+    robot_cfg = load_robot_config(args.robot_config)
     variant = "e2e" if args.e2e else "ours"
     variant += "_nocov" if args.no_coverage else ""
     variant += "_noaug" if args.no_augmentation else ""
     run_dir = Path(args.run_dir if args.run_dir is not None
                    else f"runs/{args.preset}_{variant}_seed{args.seed}")
     final = train(cfg, run_dir, args.seed, args.resume, args.device, args.iterations,
-                  preset=args.preset)
+                  preset=args.preset, robot_cfg=robot_cfg)
     if world_from_env().main:  # under torchrun: once, not once per rank
         print(final)
 
@@ -93,6 +95,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--steps-per-env", type=positive(int), default=None, help="override num_steps_per_env")
     t.add_argument("--smoothness-weight", type=non_negative(float), default=None,
                    help="override env.smoothness_weight (the E2E baseline's action-smoothing weight)")
+    t.add_argument("--robot-config", default=None,
+                   help="the physics to train in: a robot YAML like config/robot.yaml (the default), "
+                        "e.g. one identified on the real robot")
     t.set_defaults(func=_train)
 
     m = sub.add_parser("model", help="print the scene file path (or --view it)")

@@ -267,11 +267,14 @@ def _start_runner(cfg: TrainConfig, env: SalamanderEnv, run_dir: Path, device: s
 
 
 def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
-          iterations: int | None = None, preset: str | None = None) -> Path:
+          iterations: int | None = None, preset: str | None = None,
+          robot_cfg: RobotConfig | None = None) -> Path:
     """Train (or continue) a run in `run_dir`; returns the final checkpoint path.
 
     `preset` (the name or file it was loaded from) and the code's commit go into the run's
-    records, so an exported policy can say what trained it. Under torchrun every rank calls this
+    records, so an exported policy can say what trained it. `robot_cfg` is the physics (default
+    config/robot.yaml); the run's config.yaml records it, so a resume in other physics is refused
+    like any other changed setting. Under torchrun every rank calls this
     with the same arguments: each steps its share of the envs with seed + rank, and only rank 0
     writes into `run_dir` (distributed.py).
     """
@@ -281,7 +284,7 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
     device = rank_device(device, world)
     checkpoint = run_dir_checkpoint(run_dir, resume)
     ckpt = load_checkpoint(checkpoint) if checkpoint is not None else None
-    robot_cfg = load_robot_config()
+    robot_cfg = load_robot_config() if robot_cfg is None else robot_cfg
     shared = distributed_record(world, env_cfg, device) if world.distributed else None
     resolved = resolved_config(cfg, robot_cfg, preset, seed, device, shared)
     recorded = resume and check_resume_config(run_dir, resolved)

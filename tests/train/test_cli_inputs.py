@@ -90,6 +90,7 @@ ROWS: list[tuple[list[str], str]] = [
     # train: presets, overrides, run directories
     (["train", "--preset", "banana"], "unknown preset 'banana'"),
     (["train", "--preset", "{ws}/none.yaml"], "none.yaml: configuration file not found"),
+    (["train", "--robot-config", "{ws}/none.yaml", *TINY], "none.yaml: configuration file not found"),
     *[(["train", "--preset", f"{{{s}_{k}}}", *TINY], frag) for s, k, _, frag in BAD_PRESETS],
     (["train", "--num-envs", "1", "--steps-per-env", "2"], "ppo.num_mini_batches: must be <= "),
     (["train", "--resume", "--run-dir", "{ws}/fresh", *TINY], "--resume: no checkpoint model_*.pt in"),

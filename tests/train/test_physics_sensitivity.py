@@ -22,6 +22,12 @@ def test_a_variant_changes_only_the_named_servo_fields(script):
     assert cfg.timestep == base.timestep and cfg.ground_friction == base.ground_friction
 
 
+def test_a_timestep_variant_keeps_the_rest_of_the_physics(script):
+    base = RobotConfig()
+    _, cfg = script.physics_variant("timestep=0.01", base)
+    assert cfg == dataclasses.replace(base, timestep=0.01)
+
+
 def test_a_variant_changes_the_floor_and_servo_together(script):
     base = RobotConfig()
     _, cfg = script.physics_variant("ground_friction=0.4,servo.kp=30", base)
@@ -29,9 +35,9 @@ def test_a_variant_changes_the_floor_and_servo_together(script):
 
 
 @pytest.mark.parametrize(("text", "message"), [
-    ("servo.stiffness=3", "'servo.stiffness' is not a physics field (ground_friction, mass_scale, servo.kp,"),
+    ("servo.stiffness=3", "'servo.stiffness' is not a physics field (ground_friction, mass_scale, timestep, servo.kp,"),
     ("kp=20", "'kp' is not a physics field"),
-    ("timestep=0.01", "'timestep' is not a physics field"),
+    ("timestep=0.03", "timestep: 0.03 does not divide the control period 0.1"),
     ("servo.kp", "'servo.kp' is not a physics field"),
     ("servo.kp=soft", "servo.kp must be a number, got 'soft'"),
     ("servo.damping=-1", "servo.damping: must be >= 0, got -1.0"),

@@ -154,3 +154,20 @@ def test_a_run_recorded_before_a_setting_existed_resumes_with_its_default(run_co
     r = cli("train", "--preset", "cpu", *TINY, "--iterations", "3", "--run-dir", str(run_copy), "--resume")
     assert r.returncode == 0, r.stderr[-2000:]
     assert load_checkpoint(latest_checkpoint(run_copy))["iter"] == 2
+
+
+def test_a_run_records_its_physics_and_a_resume_in_other_physics_is_refused(run_copy, tmp_path, capsys):
+    from salamander.robot import REPO_CONFIG
+
+    recorded = yaml.safe_load((run_copy / "config.yaml").read_text())["robot"]
+    assert recorded["timestep"] == yaml.safe_load(REPO_CONFIG.read_text())["timestep"]
+    coarser = yaml.safe_load(REPO_CONFIG.read_text())
+    coarser["timestep"] = 0.01
+    path = tmp_path / "robot_10ms.yaml"
+    path.write_text(yaml.safe_dump(coarser))
+    argv = ["train", "--preset", "cpu", *TINY, "--iterations", "3", "--run-dir", str(run_copy),
+            "--resume", "--robot-config", str(path)]
+    before = _files(run_copy)
+    err = _run_main(argv, capsys)
+    assert "robot.timestep:" in err and "config.yaml" in err
+    assert _files(run_copy) == before
