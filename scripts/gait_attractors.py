@@ -47,12 +47,6 @@ def direction_patterns(cycles: np.ndarray, threshold: float = SWEEP_CYCLES) -> l
     return ["".join("0" if abs(x) < threshold else ("+" if x > 0 else "-") for x in row) for row in c]
 
 
-def circular_mean_deg(angles: np.ndarray, axis: int = -1) -> np.ndarray:
-    """Circular mean of radians along `axis`, in degrees in (-180, 180]."""
-    a = np.asarray(angles, dtype=float)
-    return np.degrees(np.arctan2(np.sin(a).mean(axis=axis), np.cos(a).mean(axis=axis)))
-
-
 def group_averaged(policy: Callable[[np.ndarray], np.ndarray], action_space: str
                    ) -> Callable[[np.ndarray], np.ndarray]:
     """The deterministic policy averaged over the mirror group: equivariant by construction.
@@ -83,18 +77,18 @@ def summarize_groups(command: Command, pose: np.ndarray, phase: np.ndarray, omeg
     groups = []
     for pattern in sorted(set(patterns), key=lambda p: -patterns.count(p)):
         idx = np.array([i for i, p in enumerate(patterns) if p == pattern])
-        diffs = [circular_mean_deg(metrics.phase_difference_rad(phase[idx], a, b))
+        # per pair, over the group's rollouts: circular mean and std of each rollout's difference
+        diffs = [metrics.circular_mean_std(metrics.phase_difference_rad(phase[idx], a, b))
                  for a, b in PAIRS]
         groups.append({
             "pattern": pattern,
             "rollouts": len(idx),
             "body_direction_error_deg": error[idx],
             "cycles_per_s": cycles[idx].mean(axis=0),
-            "phase_difference_deg": np.array(diffs, dtype=float),
-            "phase_difference_spread_deg": np.array(
-                [np.degrees(metrics.circular_mean_std(metrics.phase_difference_rad(phase[idx], a, b))["std"])
-                 for a, b in PAIRS]),
-            "spine_phase_deg": float(circular_mean_deg(settled[idx, :, SPINE].ravel())),
+            "phase_difference_deg": np.degrees([d["mean"] for d in diffs]),
+            "phase_difference_spread_deg": np.degrees([d["std"] for d in diffs]),
+            "spine_phase_deg": float(np.degrees(
+                metrics.circular_mean_std(settled[idx, :, SPINE].ravel())["mean"])),
             "reward_last_window": float(reward[idx, -window:].sum(axis=1).mean()),
         })
     return groups

@@ -20,11 +20,6 @@ def test_each_leg_is_named_by_the_sign_of_its_net_cycles_and_slow_legs_are_zero(
     assert script.direction_patterns(cycles) == ["+-0-", "0+-+"]
 
 
-def test_the_circular_mean_of_angles_either_side_of_pi_is_pi(script):
-    angles = np.radians([[170.0, -170.0], [10.0, -30.0]])
-    assert script.circular_mean_deg(angles) == pytest.approx([180.0, -10.0], abs=1e-6)
-
-
 def test_the_group_average_of_a_linear_policy_is_exactly_equivariant(script):
     reps = representations("phase")
     weight = np.random.default_rng(0).normal(size=(5, 20))
