@@ -11,7 +11,16 @@ With --hold-spine the spine does not move: its phase velocity is 0 and its phase
 pi (the largest bend to either side, in turn over the draws), and only the four legs' 2^4 sign
 patterns run. That is the paper's lateral gait: the spine bent to one side, the legs driving.
 
+With --props LF,LH the named legs do not sweep: each swings over the fraction --prop-coverage of
+its circle about --prop-center (degrees; by default its random initial phase) and back, at the
+same |phase velocity| (a bang-bang swing, what a learned prop does), and only the other legs'
+sign patterns run. With --prop-lock the swing keeps step with the first sweeping leg instead (a
+triangle wave of that leg's phase, at a random lag per draw, tracked within the phase velocity
+limit), as a learned prop locked to the stride does. It measures what a gait that drives with
+some legs and props on the others earns, and at what leg coverage.
+
     python scripts/open_loop_gaits.py --gait 3 --per 12 [--mag 0.8] [--threads 2] [--hold-spine]
+        [--props LF,LH --prop-coverage 0.4 [--prop-center 270] [--prop-lock]]
 """
 
 from __future__ import annotations
@@ -23,20 +32,46 @@ import time
 import numpy as np
 import torch
 
-from salamander.constants import CTRL_DT
+from salamander.constants import CTRL_DT, LEGS, OMEGA_MAX
 from salamander.env import EnvConfig, SalamanderEnv
 from salamander.pose import body_pose_from_girdles
 
 DURATION = 25.0  # [s] the paper's cumulative-reward window
 
 
-def sign_patterns(hold_spine: bool) -> np.ndarray:
+def sign_patterns(hold_spine: bool, props: tuple[int, ...] = ()) -> np.ndarray:
     """Every sign pattern of the phase velocities (LF, LH, RF, RH, S): 2^5 rows, or 2^4 with the
-    spine's velocity 0.
+    spine's velocity 0; the legs in `props` (indices) are +1 in every row (their swing sets
+    their sign as they go, `prop_signs`), so the patterns are those of the other parts.
     """
-    if hold_spine:
-        return np.array([signs + (0.0,) for signs in itertools.product([-1.0, 1.0], repeat=4)])
-    return np.array(list(itertools.product([-1.0, 1.0], repeat=5)))
+    parts = [i for i in range(4 if hold_spine else 5) if i not in props]
+    rows = []
+    for signs in itertools.product([-1.0, 1.0], repeat=len(parts)):
+        row = np.zeros(5)
+        row[list(props)] = 1.0
+        row[parts] = signs
+        rows.append(row)
+    return np.array(rows)
+
+
+def prop_signs(sign: np.ndarray, phase: np.ndarray, center: np.ndarray, coverage: float) -> np.ndarray:
+    """The next signs of swinging legs: turn back where a leg's phase leaves the arc of
+    `coverage` x 2 pi centred on `center`, keep the sign inside it. All arrays (N, K).
+    """
+    offset = np.angle(np.exp(1j * (phase - center)))  # wrapped to (-pi, pi]
+    half = coverage * np.pi
+    return np.where(offset > half, -1.0, np.where(offset < -half, 1.0, sign))
+
+
+def locked_prop_actions(phase: np.ndarray, reference: np.ndarray, center: np.ndarray, lag: np.ndarray,
+                        coverage: float) -> np.ndarray:
+    """Actions (N, K) that move swinging legs toward center + coverage pi tri(reference + lag), a
+    triangle wave of the reference leg's phase (N, 1): the swing covers `coverage` of the circle
+    once per stride of the reference leg, limited by the phase velocity bound.
+    """
+    triangle = (2.0 / np.pi) * np.arcsin(np.sin(reference + lag))
+    error = np.angle(np.exp(1j * (center + coverage * np.pi * triangle - phase)))
+    return np.clip(error / (OMEGA_MAX * CTRL_DT), -1.0, 1.0)
 
 
 def held_spine_phases(phase: np.ndarray) -> np.ndarray:
@@ -55,22 +90,50 @@ def main() -> None:
     p.add_argument("--seed", type=int, default=11)
     p.add_argument("--top", type=int, default=8)
     p.add_argument("--hold-spine", action="store_true", help="spine still, at its largest bend")
+    p.add_argument("--props", default="", help="legs that swing instead of sweeping, e.g. LF,LH")
+    p.add_argument("--prop-coverage", type=float, default=0.4,
+                   help="fraction of the circle a prop swings over")
+    p.add_argument("--prop-center", type=float, default=None,
+                   help="the phase [deg] props swing about (default: each draw's initial phase)")
+    p.add_argument("--prop-lock", action="store_true", help="props swing in step with the first sweeping leg")
     args = p.parse_args()
-    patterns = sign_patterns(args.hold_spine)
+    unknown = [leg for leg in filter(None, args.props.split(",")) if leg not in LEGS]
+    if unknown:
+        p.error(f"--props: {unknown} are not legs ({', '.join(LEGS)})")
+    if not 0.0 < args.prop_coverage < 1.0:
+        p.error("--prop-coverage must lie in (0, 1)")
+    props = tuple(LEGS.index(leg) for leg in filter(None, args.props.split(",")))
+    patterns = sign_patterns(args.hold_spine, props)
     n = len(patterns) * args.per
     steps = round(DURATION / CTRL_DT)
     env = SalamanderEnv(EnvConfig(num_envs=n, threads=args.threads, episode_steps=steps + 10),
                         seed=args.seed, gaits=[args.gait])  # fmt: skip
     if args.hold_spine:
         env.controller.set_phase(held_spine_phases(env.controller.phase))
+    if props and args.prop_center is not None:
+        start = env.controller.phase.copy()
+        start[:, list(props)] = np.radians(args.prop_center)
+        env.controller.set_phase(start)
     phase0 = env.controller.phase.copy()
     action = torch.as_tensor(np.repeat(patterns, args.per, axis=0) * args.mag, dtype=torch.float32)
     pose0 = body_pose_from_girdles(env.sim.front, env.sim.hind)
     total = np.zeros(n)
     started = time.monotonic()
+    center, cols = phase0[:, list(props)], list(props)
+    reference = next(i for i in range(4) if i not in props)
+    lag = np.random.default_rng(args.seed).uniform(0.0, 2 * np.pi, (n, len(props)))
     for _ in range(steps):
+        if props and args.prop_lock:
+            action[:, cols] = torch.as_tensor(locked_prop_actions(
+                env.controller.phase[:, cols], env.controller.phase[:, [reference]], center, lag,
+                args.prop_coverage), dtype=torch.float32)
+        elif props:
+            action[:, cols] = torch.as_tensor(args.mag * prop_signs(
+                np.sign(action[:, cols].numpy()), env.controller.phase[:, cols], center,
+                args.prop_coverage), dtype=torch.float32)
         total += env.step(action)[1].numpy()
     pose1 = body_pose_from_girdles(env.sim.front, env.sim.hind)
+    coverage = env.controller.coverage().mean(axis=1)  # mean leg coverage over the last T*
     env.close()
     d = pose1[:, :2] - pose0[:, :2]
     c, s = np.cos(pose0[:, 2]), np.sin(pose0[:, 2])
@@ -82,8 +145,8 @@ def main() -> None:
     for i in np.argsort(-total)[: args.top]:
         rel = np.degrees(np.mod(phase0[i] - phase0[i, 0], 2 * np.pi)).round().astype(int)
         print(f"  reward {total[i]:6.2f}  v_body ({v_body[i, 0]:+.3f}, {v_body[i, 1]:+.3f}) m/s  yaw rate "
-              f"{yaw_rate[i]:+.3f} rad/s  signs {patterns[i // args.per].astype(int).tolist()}  "
-              f"phases {rel.tolist()}")
+              f"{yaw_rate[i]:+.3f} rad/s  mean leg coverage {coverage[i]:.2f}  "
+              f"signs {patterns[i // args.per].astype(int).tolist()}  phases {rel.tolist()}")
 
 
 if __name__ == "__main__":

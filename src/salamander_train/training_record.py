@@ -9,12 +9,14 @@ commit of the code that trained it, the wall-clock to its checkpoint and its con
 
 import json
 import re
+import shutil
 import statistics
 from datetime import datetime
 from pathlib import Path
 
 import yaml
 
+from salamander_train.cli import UsageError
 from salamander_train.files import atomic_write_text
 
 FILE = "training.json"
@@ -62,9 +64,12 @@ def training_record(ckpt_path: str | Path, iteration: int) -> dict | None:
         times = {}
     done = [times[i] for i in range(iteration + 1) if i in times]
     if done:
+        # A run directory rebuilt from a shipped checkpoint has the log of its later sessions
+        # only: the figures then cover fewer updates than `updates`, and say how many.
         record["update_time_s"] = {"collection_median": round(statistics.median(c for c, _ in done), 3),
                                    "learning_median": round(statistics.median(lr for _, lr in done), 3),
-                                   "collect_plus_learn_total": round(sum(c + lr for c, lr in done), 1)}
+                                   "collect_plus_learn_total": round(sum(c + lr for c, lr in done), 1),
+                                   "updates_timed": len(done)}
     return record
 
 
@@ -74,3 +79,32 @@ def write_training_record(ckpt_path: str | Path, iteration: int, out_dir: str | 
     if record is None:
         return None
     return atomic_write_text(Path(out_dir) / FILE, json.dumps(record, indent=1) + "\n")
+
+
+def rebuild_run_dir(policy_dir: str | Path, run_dir: str | Path) -> dict:
+    """Turn a shipped policy folder back into a run directory that `train --resume` continues.
+
+    A shipped folder keeps the run's checkpoint (`model.pt`, with the envs' state and torch's
+    generator at its update) and the run's sessions in `training.json`, not the run directory
+    itself: this writes the checkpoint as `model_<iteration>.pt` and the sessions as
+    `sessions.jsonl`, so the continued run goes on bit for bit and its record stays one run. The
+    resumed session writes config.yaml from the preset it is given, so it must be given the
+    run's own preset and seed (returned here, from `training.json`). Returns the record.
+    """
+    policy_dir, run_dir = Path(policy_dir), Path(run_dir)
+    checkpoint, record_path = policy_dir / "model.pt", policy_dir / FILE
+    for path in (checkpoint, record_path):
+        if not path.is_file():
+            raise UsageError(f"{policy_dir}: no {path.name}; only a policy exported from a run "
+                             "directory with its checkpoint can be continued")
+    try:
+        record = json.loads(record_path.read_text())
+        iteration, sessions = int(record["iteration"]), list(record["sessions"])
+    except (json.JSONDecodeError, KeyError, TypeError, ValueError) as err:
+        raise UsageError(f"{record_path}: not a training record ({type(err).__name__}: {err})") from None
+    if run_dir.exists() and any(run_dir.iterdir()):
+        raise UsageError(f"{run_dir}: exists and is not empty; continue into a new directory")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(checkpoint, run_dir / f"model_{iteration}.pt")
+    (run_dir / "sessions.jsonl").write_text("".join(json.dumps(s) + "\n" for s in sessions))
+    return record
