@@ -32,9 +32,10 @@ import time
 import numpy as np
 import torch
 
-from salamander.constants import CTRL_DT, LEGS, OMEGA_MAX
+from salamander.constants import CTRL_DT, LEGS
 from salamander.env import EnvConfig, SalamanderEnv
 from salamander.pose import body_pose_from_girdles
+from salamander_train.leg_swings import bang_bang_signs, locked_swing_actions
 
 DURATION = 25.0  # [s] the paper's cumulative-reward window
 
@@ -42,7 +43,7 @@ DURATION = 25.0  # [s] the paper's cumulative-reward window
 def sign_patterns(hold_spine: bool, props: tuple[int, ...] = ()) -> np.ndarray:
     """Every sign pattern of the phase velocities (LF, LH, RF, RH, S): 2^5 rows, or 2^4 with the
     spine's velocity 0; the legs in `props` (indices) are +1 in every row (their swing sets
-    their sign as they go, `prop_signs`), so the patterns are those of the other parts.
+    their sign as they go, `bang_bang_signs`), so the patterns are those of the other parts.
     """
     parts = [i for i in range(4 if hold_spine else 5) if i not in props]
     rows = []
@@ -52,26 +53,6 @@ def sign_patterns(hold_spine: bool, props: tuple[int, ...] = ()) -> np.ndarray:
         row[parts] = signs
         rows.append(row)
     return np.array(rows)
-
-
-def prop_signs(sign: np.ndarray, phase: np.ndarray, center: np.ndarray, coverage: float) -> np.ndarray:
-    """The next signs of swinging legs: turn back where a leg's phase leaves the arc of
-    `coverage` x 2 pi centred on `center`, keep the sign inside it. All arrays (N, K).
-    """
-    offset = np.angle(np.exp(1j * (phase - center)))  # wrapped to (-pi, pi]
-    half = coverage * np.pi
-    return np.where(offset > half, -1.0, np.where(offset < -half, 1.0, sign))
-
-
-def locked_prop_actions(phase: np.ndarray, reference: np.ndarray, center: np.ndarray, lag: np.ndarray,
-                        coverage: float) -> np.ndarray:
-    """Actions (N, K) that move swinging legs toward center + coverage pi tri(reference + lag), a
-    triangle wave of the reference leg's phase (N, 1): the swing covers `coverage` of the circle
-    once per stride of the reference leg, limited by the phase velocity bound.
-    """
-    triangle = (2.0 / np.pi) * np.arcsin(np.sin(reference + lag))
-    error = np.angle(np.exp(1j * (center + coverage * np.pi * triangle - phase)))
-    return np.clip(error / (OMEGA_MAX * CTRL_DT), -1.0, 1.0)
 
 
 def held_spine_phases(phase: np.ndarray) -> np.ndarray:
@@ -124,11 +105,11 @@ def main() -> None:
     lag = np.random.default_rng(args.seed).uniform(0.0, 2 * np.pi, (n, len(props)))
     for _ in range(steps):
         if props and args.prop_lock:
-            action[:, cols] = torch.as_tensor(locked_prop_actions(
+            action[:, cols] = torch.as_tensor(locked_swing_actions(
                 env.controller.phase[:, cols], env.controller.phase[:, [reference]], center, lag,
                 args.prop_coverage), dtype=torch.float32)
         elif props:
-            action[:, cols] = torch.as_tensor(args.mag * prop_signs(
+            action[:, cols] = torch.as_tensor(args.mag * bang_bang_signs(
                 np.sign(action[:, cols].numpy()), env.controller.phase[:, cols], center,
                 args.prop_coverage), dtype=torch.float32)
         total += env.step(action)[1].numpy()
