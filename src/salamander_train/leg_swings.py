@@ -8,18 +8,14 @@ Actions are those of the phase action space, in [-1, 1] of the phase velocity bo
 import numpy as np
 
 from salamander.constants import CTRL_DT, OMEGA_MAX
-
-
-def wrapped(angle: np.ndarray) -> np.ndarray:
-    """`angle` wrapped to (-pi, pi]."""
-    return np.angle(np.exp(1j * np.asarray(angle)))
+from salamander.pose import wrap_angle
 
 
 def bang_bang_signs(sign: np.ndarray, phase: np.ndarray, center: np.ndarray, coverage: float) -> np.ndarray:
     """The next signs of swinging legs: turn back where a leg's phase leaves the arc of
     `coverage` x 2 pi centred on `center`, keep the sign inside it. All arrays (N, K).
     """
-    offset = wrapped(phase - center)
+    offset = wrap_angle(phase - center)
     half = coverage * np.pi
     return np.where(offset > half, -1.0, np.where(offset < -half, 1.0, sign))
 
@@ -31,5 +27,5 @@ def locked_swing_actions(phase: np.ndarray, reference: np.ndarray, center: np.nd
     once per stride of the reference leg, limited by the phase velocity bound.
     """
     triangle = (2.0 / np.pi) * np.arcsin(np.sin(reference + lag))
-    error = wrapped(center + coverage * np.pi * triangle - phase)
+    error = wrap_angle(center + coverage * np.pi * triangle - phase)
     return np.clip(error / (OMEGA_MAX * CTRL_DT), -1.0, 1.0)
