@@ -102,7 +102,7 @@ def rebuild_run_dir(policy_dir: str | Path, run_dir: str | Path) -> dict:
         iteration, sessions = int(record["iteration"]), list(record["sessions"])
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as err:
         raise UsageError(f"{record_path}: not a training record ({type(err).__name__}: {err})") from None
-    if run_dir.exists() and any(run_dir.iterdir()):
+    if run_dir.exists() and (not run_dir.is_dir() or any(run_dir.iterdir())):
         raise UsageError(f"{run_dir}: exists and is not empty; continue into a new directory")
     run_dir.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(checkpoint, run_dir / f"model_{iteration}.pt")

@@ -95,6 +95,9 @@ def test_rebuild_refuses_a_run_dir_in_use_and_a_folder_without_a_record(tmp_path
     with pytest.raises(UsageError, match="not empty"):
         rebuild_run_dir(folder, tmp_path / "run")
     assert (tmp_path / "run" / "model_5.pt").read_bytes() == b"another run"
+    (tmp_path / "a_file").write_text("not a directory")
+    with pytest.raises(UsageError, match="not empty"):
+        rebuild_run_dir(folder, tmp_path / "a_file")
     (folder / "training.json").unlink()
     with pytest.raises(UsageError, match="no training.json"):
         rebuild_run_dir(folder, tmp_path / "other")
