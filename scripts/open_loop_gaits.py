@@ -32,10 +32,10 @@ import time
 import numpy as np
 import torch
 
-from salamander.constants import CTRL_DT, LEGS
+from salamander.constants import CTRL_DT
 from salamander.env import EnvConfig, SalamanderEnv
 from salamander.pose import body_pose_from_girdles
-from salamander_train.leg_swings import bang_bang_signs, locked_swing_actions
+from salamander_train.leg_swings import bang_bang_signs, locked_swing_actions, parse_legs, swing_fraction
 
 DURATION = 25.0  # [s] the paper's cumulative-reward window
 
@@ -71,19 +71,15 @@ def main() -> None:
     p.add_argument("--seed", type=int, default=11)
     p.add_argument("--top", type=int, default=8)
     p.add_argument("--hold-spine", action="store_true", help="spine still, at its largest bend")
-    p.add_argument("--props", default="", help="legs that swing instead of sweeping, e.g. LF,LH")
-    p.add_argument("--prop-coverage", type=float, default=0.4,
+    p.add_argument("--props", type=parse_legs, default=(),
+                   help="legs that swing instead of sweeping, e.g. LF,LH")
+    p.add_argument("--prop-coverage", type=swing_fraction, default=0.4,
                    help="fraction of the circle a prop swings over")
     p.add_argument("--prop-center", type=float, default=None,
                    help="the phase [deg] props swing about (default: each draw's initial phase)")
     p.add_argument("--prop-lock", action="store_true", help="props swing in step with the first sweeping leg")
     args = p.parse_args()
-    unknown = [leg for leg in filter(None, args.props.split(",")) if leg not in LEGS]
-    if unknown:
-        p.error(f"--props: {unknown} are not legs ({', '.join(LEGS)})")
-    if not 0.0 < args.prop_coverage < 1.0:
-        p.error("--prop-coverage must lie in (0, 1)")
-    props = tuple(LEGS.index(leg) for leg in filter(None, args.props.split(",")))
+    props = args.props
     patterns = sign_patterns(args.hold_spine, props)
     n = len(patterns) * args.per
     steps = round(DURATION / CTRL_DT)

@@ -24,8 +24,8 @@ from salamander.constants import LEGS, NUM_PHASES, OBS_LAYOUT, STACK_LENGTH
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
 from salamander_train.evaluate import REWARD_WINDOW_S
-from salamander_train.leg_swings import locked_swing_actions
-from salamander_train.rollout import Command, rollout
+from salamander_train.leg_swings import locked_swing_actions, parse_legs, swing_fraction
+from salamander_train.rollout import Command, Rollouts, rollout
 
 PHASE_OBS = sum(width for name, width in OBS_LAYOUT[: [n for n, _ in OBS_LAYOUT].index("phase")])
 """Index of sin(phi_LF) in the observation."""
@@ -55,7 +55,7 @@ def with_swinging_legs(policy: Callable[[np.ndarray], np.ndarray], legs: list[in
     return act
 
 
-def summary(r, command: Command, window: int) -> dict[str, np.ndarray]:
+def summary(r: Rollouts, command: Command, window: int) -> dict[str, np.ndarray]:
     """Per rollout: reward of the last window, body-frame error, speed, mean leg coverage."""
     return {"reward": r.reward[:, -window:].sum(axis=1),
             "error": metrics.body_direction_error_deg(r.pose, command.heading),
@@ -67,24 +67,23 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--checkpoint", required=True, help="a checkpoint or an exported policy dir")
     ap.add_argument("--gait", type=int, required=True, help="a translational gait (1-4, 11-22)")
-    ap.add_argument("--legs", required=True, help="the legs that swing, e.g. LF,LH")
-    ap.add_argument("--coverage", type=float, default=0.4, help="fraction of the circle they swing over")
+    ap.add_argument("--legs", type=parse_legs, required=True, help="the legs that swing, e.g. LF,LH")
+    ap.add_argument("--coverage", type=swing_fraction, default=0.4,
+                    help="fraction of the circle they swing over")
     ap.add_argument("--center", type=float, nargs="*", default=None, help="their swing centres [deg]")
     ap.add_argument("--lags", type=int, default=4, help="lags per swinging leg")
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
-    names = [leg for leg in args.legs.split(",") if leg]
-    if not names or any(leg not in LEGS for leg in names) or len(names) >= len(LEGS):
-        ap.error(f"--legs: one to three of {', '.join(LEGS)}")
-    if not 0.0 < args.coverage < 1.0:
-        ap.error("--coverage must lie in (0, 1)")
+    legs = list(args.legs)
+    names = [LEGS[i] for i in legs]
+    if len(legs) >= len(LEGS):
+        ap.error("--legs: one to three legs; the policy must drive at least one")
     if args.center is not None and len(args.center) != len(names):
         ap.error("--center: one phase per swinging leg")
     command = Command.from_gait(args.gait)
     if command.heading is None:
         ap.error(f"gait {args.gait} has no heading")
-    legs = [LEGS.index(leg) for leg in names]
     policy = load_any(args.checkpoint)
     grid = np.array(list(itertools.product(np.arange(args.lags) * 2 * np.pi / args.lags, repeat=len(legs))))
     alone = rollout(policy, [command], 1, args.duration, args.seed)

@@ -5,9 +5,11 @@ scripts/swing_legs.py with one driving the other parts) set the props' actions w
 Actions are those of the phase action space, in [-1, 1] of the phase velocity bound.
 """
 
+import argparse
+
 import numpy as np
 
-from salamander.constants import CTRL_DT, OMEGA_MAX
+from salamander.constants import CTRL_DT, LEGS, OMEGA_MAX
 from salamander.pose import wrap_angle
 
 
@@ -29,3 +31,20 @@ def locked_swing_actions(phase: np.ndarray, reference: np.ndarray, center: np.nd
     triangle = (2.0 / np.pi) * np.arcsin(np.sin(reference + lag))
     error = wrap_angle(center + coverage * np.pi * triangle - phase)
     return np.clip(error / (OMEGA_MAX * CTRL_DT), -1.0, 1.0)
+
+
+def parse_legs(text: str) -> tuple[int, ...]:
+    """Leg indices, each once, from a comma-separated list of leg names (`LF,LH`); an argparse type."""
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    unknown = [name for name in names if name not in LEGS]
+    if not names or unknown:
+        raise argparse.ArgumentTypeError(f"{text!r}: name legs from {', '.join(LEGS)}, comma separated")
+    return tuple(dict.fromkeys(LEGS.index(name) for name in names))
+
+
+def swing_fraction(text: str) -> float:
+    """A fraction of the phase circle in (0, 1) for a swing; an argparse type."""
+    value = float(text)
+    if not 0.0 < value < 1.0:
+        raise argparse.ArgumentTypeError(f"{text}: a swing covers a fraction of the circle in (0, 1)")
+    return value

@@ -1,9 +1,11 @@
 """Props: legs that swing over part of their circle (salamander_train.leg_swings)."""
 
+import argparse
+
 import numpy as np
 import pytest
 
-from salamander_train.leg_swings import bang_bang_signs, locked_swing_actions
+from salamander_train.leg_swings import bang_bang_signs, locked_swing_actions, parse_legs, swing_fraction
 
 
 def test_a_prop_turns_back_at_the_edges_of_its_arc_and_across_the_wrap():
@@ -42,3 +44,17 @@ def test_a_locked_prop_tracks_the_triangle_of_the_reference_leg_within_the_veloc
     wrapped = locked_swing_actions(np.full((1, 1), -3.1), np.zeros((1, 1)), np.full((1, 1), 3.1),
                                          lag, 0.4)
     np.testing.assert_allclose(wrapped[0, 0], (6.2 - 2 * np.pi) / (np.pi / 2 * 0.1))
+
+
+def test_legs_are_parsed_by_name_once_each_and_bad_names_are_refused():
+    assert parse_legs("LF, LH,LF") == (0, 1)
+    for bad in ("", "LF,XX", "lf"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            parse_legs(bad)
+
+
+def test_a_swing_fraction_lies_strictly_inside_the_circle():
+    assert swing_fraction("0.4") == 0.4
+    for bad in ("0", "1", "-0.2"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            swing_fraction(bad)
