@@ -5,9 +5,10 @@ The same executables, parameter files, clock remap and DDS settings as
 salamander_bringup/launch/{sim,hardware}.launch.py, all from salamander_bringup.graph:
 
     scripts/run_graph.py --setup sim [--namespace /salamander] [--real-time-factor 3]
-        [--domain-id N] [--discovery LOCALHOST|SUBNET] [--record FILE.mcap]
+        [--domain-id N] [--discovery LOCALHOST|SUBNET|SYSTEM_DEFAULT] [--record FILE.mcap]
 
-Discovery stays on this machine unless `--discovery SUBNET` (a lab network); the domain is
+Discovery stays on this machine unless `--discovery SUBNET` (a lab network) or `SYSTEM_DEFAULT`
+(the middleware's own configuration, e.g. config/dds/fastdds_udp_localhost.xml); the domain is
 `--domain-id`, else the environment's ROS_DOMAIN_ID, else 0. Every node subscribes to its own
 namespace's clock (`<namespace>/clock`), so two sim graphs in two namespaces do not share one.
 
@@ -149,7 +150,8 @@ def main() -> int:
                         help=f"ROS_DOMAIN_ID 0..{graph.MAX_DOMAIN_ID} (default: the environment's, else 0)")
     parser.add_argument("--discovery", type=str.upper, choices=graph.DISCOVERY_RANGES,
                         default=graph.DEFAULT_DISCOVERY,
-                        help="LOCALHOST: this machine only (default); SUBNET: a lab network")
+                        help="LOCALHOST: this machine only (default); SUBNET: a lab network; SYSTEM_DEFAULT: "
+                             "the middleware's configuration (FASTRTPS_DEFAULT_PROFILES_FILE)")
     parser.add_argument("--real-time-factor", type=float, default=None,
                         help="sim only: overrides config/sim.yaml's real_time_factor")
     parser.add_argument("--policy", default=None, help="policy directory (default: policies/default)")

@@ -2,7 +2,8 @@
 
 Not a test module. Node executables are started straight from install/<pkg>/lib/<pkg>/ so the
 tests need neither the ros2 CLI nor launch (absent on the PyPI route, docs/ROS.md). Every process of one pytest session shares one ROS_DOMAIN_ID
-and discovers on localhost only, so parallel CI jobs and a lab graph cannot interfere.
+and talks over UDP on the loopback interface only (TEST_DDS), so parallel CI jobs and a lab graph
+cannot interfere.
 """
 
 from __future__ import annotations
@@ -30,6 +31,16 @@ PYTHON = str(VENV / "bin" / "python") if (VENV / "bin" / "python").exists() else
 PY_DIR = f"python{sys.version_info.major}.{sys.version_info.minor}"
 # 100..199: clear of the default domain 0 and below the 232 limit of DDS port mapping.
 DOMAIN_ID = int(os.environ.get("SALAMANDER_TEST_DOMAIN_ID") or 100 + os.getpid() % 100)
+TEST_DDS = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT",
+            "FASTRTPS_DEFAULT_PROFILES_FILE": str(WORKSPACE / "config" / "dds" / "fastdds_udp_localhost.xml")}
+"""Transport of the test processes: UDP on loopback, without Fast DDS's shared memory. The suite
+kills nodes on purpose (SIGKILL), and Fast DDS's shared-memory transport does not always recover
+from unclean deaths: a process started after them can be left hearing nothing (docs/ROS.md,
+"Transports and crashed nodes"). SYSTEM_DEFAULT makes rmw_fastrtps_cpp take the transports
+from the profile instead of adding shared memory as LOCALHOST does."""
+RUN_GRAPH_DDS = ("--discovery", TEST_DDS["ROS_AUTOMATIC_DISCOVERY_RANGE"])
+"""scripts/run_graph.py's option that keeps the graph it starts on TEST_DDS (its default would put
+its nodes back on LOCALHOST, shared memory included)."""
 
 
 def install_prefixes() -> list[Path]:
@@ -56,7 +67,7 @@ def ros_env(extra: dict[str, str] | None = None) -> dict[str, str]:
     env["LD_LIBRARY_PATH"] = _prepend(env.get("LD_LIBRARY_PATH"), [p / "lib" for p in prefixes])
     env["AMENT_PREFIX_PATH"] = _prepend(env.get("AMENT_PREFIX_PATH"), [*prefixes, VENV])
     env["ROS_DOMAIN_ID"] = str(DOMAIN_ID)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env.update(TEST_DDS)
     env["PYTHONUNBUFFERED"] = "1"  # node output reaches the log files as it happens
     env["RCUTILS_COLORIZED_OUTPUT"] = "0"
     env.update(extra or {})
@@ -85,7 +96,7 @@ def _preload_libraries(prefixes: list[Path]) -> None:
 def configure_test_process() -> None:
     """Give the pytest process the same domain and workspace as its node subprocesses."""
     os.environ["ROS_DOMAIN_ID"] = str(DOMAIN_ID)
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    os.environ.update(TEST_DDS)
     prefixes = install_prefixes()
     for site in reversed([p / "lib" / PY_DIR / "site-packages" for p in prefixes]):
         if site.is_dir() and str(site) not in sys.path:

@@ -1,7 +1,7 @@
 """Hardware graph: dynamixel_node + mocap_node (source qualisys) + tg_node + policy_node.
 
     ros2 launch salamander_bringup hardware.launch.py [namespace:=/salamander] [domain_id:=N]
-        [discovery:=LOCALHOST|SUBNET] [params_file:=PATH]
+        [discovery:=LOCALHOST|SUBNET|SYSTEM_DEFAULT] [params_file:=PATH]
 
 The node list, config/hardware.yaml (calibrate it first) and the DDS settings come from
 salamander_bringup.graph, as for `scripts/run_graph.py --setup hardware`; a lab network whose

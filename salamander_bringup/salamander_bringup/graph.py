@@ -42,9 +42,12 @@ LIFECYCLE = frozenset({"dynamixel_node"})
 
 DEFAULT_NAMESPACE = "/salamander"
 CLOCK = "/clock"
-DISCOVERY_RANGES = ("LOCALHOST", "SUBNET")
-"""ROS_AUTOMATIC_DISCOVERY_RANGE values offered: this machine only (the default), or the lab's
-subnet (Jazzy's own default, which would let two graphs on one domain across a lab mix)."""
+DISCOVERY_RANGES = ("LOCALHOST", "SUBNET", "SYSTEM_DEFAULT")
+"""ROS_AUTOMATIC_DISCOVERY_RANGE values offered: this machine only (the default), the lab's
+subnet (Jazzy's own default, which would let two graphs on one domain across a lab mix), or the
+middleware's own configuration, e.g. the UDP-only loopback profile
+config/dds/fastdds_udp_localhost.xml in FASTRTPS_DEFAULT_PROFILES_FILE (docs/ROS.md, "Transports
+and crashed nodes")."""
 DEFAULT_DISCOVERY = "LOCALHOST"
 MAX_DOMAIN_ID = 232  # Fast DDS maps the domain to UDP ports; above 232 they exceed 65535
 

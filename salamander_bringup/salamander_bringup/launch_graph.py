@@ -5,7 +5,7 @@ scripts/run_graph.py starts: the same executables, parameter file, clock remap a
 settings. Imports launch and launch_ros, which exist on an apt ROS 2 install only.
 
 Launch arguments: namespace, params_file, domain_id (default: the environment's ROS_DOMAIN_ID,
-else 0), discovery (LOCALHOST, the default, or SUBNET) and for the sim setup real_time_factor
+else 0), discovery (LOCALHOST, the default, SUBNET or SYSTEM_DEFAULT) and for the sim setup real_time_factor
 (default: the parameter file's). They are read in an OpaqueFunction, so a bad value stops the
 launch with the reason before any node starts.
 """
@@ -31,7 +31,8 @@ def _arguments(setup: str) -> list[DeclareLaunchArgument]:
                               description=f"ROS_DOMAIN_ID of the nodes, 0..{graph.MAX_DOMAIN_ID}"),
         DeclareLaunchArgument("discovery", default_value=graph.DEFAULT_DISCOVERY,
                               choices=list(graph.DISCOVERY_RANGES),
-                              description="ROS_AUTOMATIC_DISCOVERY_RANGE: SUBNET for a lab network"),
+                              description="ROS_AUTOMATIC_DISCOVERY_RANGE: SUBNET for a lab network, "
+                                          "SYSTEM_DEFAULT for the middleware's own profile"),
     ]
     if setup == "sim":
         arguments.append(DeclareLaunchArgument("real_time_factor", default_value="",

@@ -76,10 +76,11 @@ def test_a_bad_domain_is_refused_naming_where_it_came_from(value, env, message):
     assert str(err.value) == message
 
 
-def test_dds_environment_is_localhost_unless_subnet_is_asked_for():
+def test_dds_environment_is_localhost_unless_another_range_is_asked_for():
     assert bringup.dds_environment(5) == {"ROS_DOMAIN_ID": "5", "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
     assert bringup.dds_environment(0, "subnet")["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"
-    with pytest.raises(ValueError, match="discovery 'lan': one of LOCALHOST, SUBNET"):
+    assert bringup.dds_environment(0, "system_default")["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT"
+    with pytest.raises(ValueError, match="discovery 'lan': one of LOCALHOST, SUBNET, SYSTEM_DEFAULT"):
         bringup.dds_environment(0, "lan")
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 from graph_client import SIM_PARAMS, require_policy
-from ros_graph import PYTHON, WORKSPACE, requires_ros, spin_until
+from ros_graph import PYTHON, RUN_GRAPH_DDS, WORKSPACE, requires_ros, spin_until
 
 pytestmark = [pytest.mark.ros, requires_ros]
 
@@ -97,7 +97,7 @@ def test_run_graph_starts_the_graph_and_one_ctrl_c_stops_it(graph, tmp_path):
     with open(log, "wb") as out:
         proc = subprocess.Popen(
             [PYTHON, str(WORKSPACE / "scripts" / "run_graph.py"), "--setup", "sim", "--namespace",
-             namespace, "--real-time-factor", "2", "--policy", str(require_policy())],
+             namespace, "--real-time-factor", "2", *RUN_GRAPH_DDS, "--policy", str(require_policy())],
             stdout=out, stderr=subprocess.STDOUT, env=graph.env, cwd=WORKSPACE)
     try:
         deadline = time.monotonic() + 90

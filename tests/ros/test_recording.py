@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import yaml
 from graph_client import GraphClient, require_policy
-from ros_graph import PYTHON, WORKSPACE, RosGraph, requires_ros
+from ros_graph import PYTHON, RUN_GRAPH_DDS, WORKSPACE, RosGraph, requires_ros
 
 from salamander.constants import JOINT_NAMES
 
@@ -93,7 +93,7 @@ def recorded(tmp_path_factory) -> Recorded:
     try:
         with RosGraph(tmp / "logs") as graph:
             proc = graph.start_script("run_graph", WORKSPACE / "scripts" / "run_graph.py", "--setup", "sim",
-                                      "--namespace", NAMESPACE, "--real-time-factor", str(RTF),
+                                      "--namespace", NAMESPACE, "--real-time-factor", str(RTF), *RUN_GRAPH_DDS,
                                       "--policy", str(policy), "--record", str(path))
             client = GraphClient(context, namespace=NAMESPACE)
             try:

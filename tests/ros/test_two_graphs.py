@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 from graph_client import GraphClient, displacement_in_start_frame, require_policy
-from ros_graph import DOMAIN_ID, WORKSPACE, BackgroundNode, RosGraph, requires_ros
+from ros_graph import DOMAIN_ID, RUN_GRAPH_DDS, WORKSPACE, BackgroundNode, RosGraph, requires_ros
 
 from salamander_bringup import graph as bringup
 
@@ -70,7 +70,7 @@ class Run:
 
 def start(graph: RosGraph, namespace: str):
     proc = graph.start_script(f"run_graph{namespace.replace('/', '_')}", WORKSPACE / "scripts" / "run_graph.py",
-                              "--setup", "sim", "--namespace", namespace, "--domain-id", str(DOMAIN_ID),
+                              "--setup", "sim", "--namespace", namespace, "--domain-id", str(DOMAIN_ID), *RUN_GRAPH_DDS,
                               "--real-time-factor", str(RTF), "--policy", str(require_policy()))
     assert proc.wait_for(f"[{namespace[1:]}.policy_node]: ready", timeout=120), graph.report()
     return proc

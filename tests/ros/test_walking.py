@@ -116,7 +116,9 @@ def resend_until_walking(client: GraphClient, gait: int, timeout: float = 30.0) 
         states = client.states_between(t0, float("inf"))
         if len(states) and states[-1, 1] == WALK:
             return client.now()
-        assert time.monotonic() < deadline, f"no walking after sending gait {gait}"
+        assert time.monotonic() < deadline, (f"no walking after sending gait {gait} for {timeout} s; "
+                                             f"gait_command subscribers matched: "
+                                             f"{client.pub.get_subscription_count()}")
 
 
 def kill(proc) -> None:
