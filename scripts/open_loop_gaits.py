@@ -83,8 +83,8 @@ def main() -> None:
     patterns = sign_patterns(args.hold_spine, props)
     n = len(patterns) * args.per
     steps = round(DURATION / CTRL_DT)
-    env = SalamanderEnv(EnvConfig(num_envs=n, threads=args.threads, episode_steps=steps + 10),
-                        seed=args.seed, gaits=[args.gait])  # fmt: skip
+    env = SalamanderEnv(EnvConfig(num_envs=n, threads=args.threads, episode_steps=steps + 10,
+                                  gaits=(args.gait,)), seed=args.seed)  # fmt: skip
     if args.hold_spine:
         env.controller.set_phase(held_spine_phases(env.controller.phase))
     if props and args.prop_center is not None:

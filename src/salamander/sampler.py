@@ -2,6 +2,8 @@
 drawn uniformly within each category.
 """
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from salamander.constants import NUM_PHASES
@@ -14,7 +16,7 @@ _GAITS_BY_CATEGORY = [np.array([g.number for g in GAITS if g.category == c]) for
 class EpisodeSampler:
     """Per robot, a shuffled order of the seven categories that each reset walks through."""
 
-    def __init__(self, num: int, rng: np.random.Generator, gaits: list[int] | None = None):
+    def __init__(self, num: int, rng: np.random.Generator, gaits: Sequence[int] | None = None):
         self.rng = rng
         self.fixed = None if gaits is None else np.asarray(gaits)
         self.order = np.stack([rng.permutation(len(CATEGORIES)) for _ in range(num)])

@@ -125,11 +125,11 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
               switches: dict[int, list[Command]], progress: bool = False,
               observe: Observer | None = None, robot_cfg: RobotConfig | None = None) -> Rollouts:
     n = len(commands)
-    cfg = EnvConfig(num_envs=n, threads=THREADS, episode_steps=steps + 1,
-                    action_space=policy.action_space)
     # The sampler needs repertoire numbers; a custom command is written over its placeholder.
-    env = SalamanderEnv(cfg, robot_cfg, seed=seed,
-                        gaits=[c.gait if c.gait != CUSTOM_GAIT else 1 for c in commands])
+    cfg = EnvConfig(num_envs=n, threads=THREADS, episode_steps=steps + 1,
+                    action_space=policy.action_space,
+                    gaits=tuple(c.gait if c.gait != CUSTOM_GAIT else 1 for c in commands))
+    env = SalamanderEnv(cfg, robot_cfg, seed=seed)
     phased = env.controller.has_phases
     pose = np.empty((n, steps + 1, 3))
     phase = np.empty((n, steps + 1, env.num_actions)) if phased else None

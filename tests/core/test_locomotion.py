@@ -29,7 +29,7 @@ def test_stands_with_all_phases_equal(phase):
 
 def test_hand_written_trot_walks():
     """Diagonal legs in phase, omega = pi/2 on every part (spine a quarter period ahead)."""
-    env = SalamanderEnv(EnvConfig(num_envs=1, threads=1), gaits=[1])
+    env = SalamanderEnv(EnvConfig(num_envs=1, threads=1, gaits=(1,)))
     phase = np.array([[0.0, np.pi, np.pi, 0.0, np.pi / 2]])
     ids = np.array([0])
     env.sim.reset(ids, joint_targets(phase), env.cfg.reset_height, env.settle_steps)

@@ -87,6 +87,7 @@ ROWS: list[tuple[list[str], str]] = [
     (["train", "--smoothness-weight", "-0.5"], "argument --smoothness-weight: must be >= 0"),
     (["train", "--smoothness-weight", "nan"], "argument --smoothness-weight: must be finite"),
     (["train", "--device", "banana"], "argument --device: not a torch device"),
+    (["train", "--gaits", "0,3"], "argument --gaits: gaits must be in 1..22, got '0,3'"),
     # train: presets, overrides, run directories
     (["train", "--preset", "banana"], "unknown preset 'banana'"),
     (["train", "--preset", "{ws}/none.yaml"], "none.yaml: configuration file not found"),
@@ -178,3 +179,5 @@ def test_train_overrides_replace_only_the_named_preset_keys():
     assert cfg.env.num_envs == preset["env"]["num_envs"]
     default = _configured(build_parser().parse_args(["train"]))
     assert default.env.smoothness_weight == 0.05 and default.env.action_space == "phase"
+    assert default.env.gaits is None  # the paper's sampler
+    assert _configured(build_parser().parse_args(["train", "--gaits", "4,3"])).env.gaits == (4, 3)
