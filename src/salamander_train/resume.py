@@ -19,6 +19,7 @@ import copy
 import os
 from collections import deque
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -64,18 +65,27 @@ def _replaced_whole(path: Path) -> Iterator[Path]:
         partial.unlink(missing_ok=True)
 
 
+@dataclass(frozen=True)
+class Capture:
+    """One completed update: its iteration, the learner's state and (single process) the env's."""
+
+    iteration: int
+    training: dict
+    state: dict | None
+
+
 class ResumePoint:
     """Captures the run after each completed update and hands the capture to each checkpoint.
 
     The networks and the optimizer are captured too: a Ctrl-C or SIGTERM can arrive in the middle
     of an update, and `save_last` then writes the last completed one, not a half-updated network.
+    The signal can also arrive in the middle of a capture: `last` is replaced by one assignment
+    once the whole capture is built, so it always holds one update's iteration and state together.
     """
 
     def __init__(self, runner: OnPolicyRunner, env: SalamanderEnv, with_env: bool = True):
         self.runner, self.env, self.with_env = runner, env, with_env
-        self.iteration: int | None = None
-        self.training: dict | None = None
-        self.state: dict | None = None
+        self.last: Capture | None = None
         log, save = runner.logger.log, runner.save
 
         def log_and_capture(**kw) -> None:
@@ -83,7 +93,8 @@ class ResumePoint:
             self.capture(int(kw["it"]))
 
         def save_with_state(path: str, infos: dict | None = None) -> None:
-            extra = {} if self.state is None else {RESUME_KEY: self.state}
+            last = self.last
+            extra = {} if last is None or last.state is None else {RESUME_KEY: last.state}
             with _replaced_whole(Path(path)) as partial:
                 save(str(partial), infos={**(infos or {}), **extra})
 
@@ -91,22 +102,28 @@ class ResumePoint:
 
     def capture(self, iteration: int) -> None:
         logger = self.runner.logger
-        self.iteration = iteration
-        self.training = copy.deepcopy(self.runner.alg.save())
+        training = copy.deepcopy(self.runner.alg.save())
+        state = None
         if self.with_env:
-            self.state = {
+            state = {
                 "env": _tensors(self.env.state_dict()), "torch_rng": torch.get_rng_state(),
                 "logger": {**{k: getattr(logger, k).detach().clone() for k in _LOGGER_TENSORS},
                            **{k: list(getattr(logger, k)) for k in _LOGGER_BUFFERS}}}
+        self.last = Capture(iteration, training, state)
+
+    def completed(self, start: int) -> int:
+        """Updates the run holds: one past the last captured iteration (`start` before any)."""
+        return start if self.last is None else self.last.iteration + 1
 
     def save_last(self, run_dir: Path) -> Path | None:
         """Write the last completed update as rsl-rl writes a checkpoint (None: none completed)."""
-        if self.training is None:
+        last = self.last
+        if last is None:
             return None
-        path = run_dir / f"model_{self.iteration}.pt"
-        infos = {} if self.state is None else {RESUME_KEY: self.state}
+        path = run_dir / f"model_{last.iteration}.pt"
+        infos = {} if last.state is None else {RESUME_KEY: last.state}
         with _replaced_whole(path) as partial:
-            torch.save({**self.training, "iter": self.iteration, "infos": infos}, partial)
+            torch.save({**last.training, "iter": last.iteration, "infos": infos}, partial)
         return path
 
 

@@ -321,8 +321,9 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
     elapsed = time.time() - t0
     final = latest_checkpoint(run_dir)
     if world.main:
-        done = progress.bar.n - start
-        summary = {"iterations": progress.bar.n, "interrupted": interrupted,
+        completed = resume_point.completed(start)  # the progress bar can lag its last update
+        done = completed - start
+        summary = {"iterations": completed, "interrupted": interrupted,
                    "env_steps_this_session": done * steps_per_it,
                    "wall_clock_s_this_session": round(elapsed, 1), "checkpoint": final.name,
                    "started_at": started_at, "start": how, "preset": preset, "code_commit": commit,

@@ -154,6 +154,34 @@ def test_a_seeds_run_does_not_depend_on_the_machines_thread_default(tmp_path):
     assert all(torch.equal(params[0][k], params[1][k]) for k in params[0])
 
 
+def test_a_signal_in_the_middle_of_a_capture_keeps_the_previous_update_whole():
+    """SIGTERM can land while an update is being captured: the capture that save_last writes and
+    the session's update count must still be one update's, not iteration 4 with update 3's nets.
+    """
+    from types import SimpleNamespace
+
+    from salamander_train import resume
+
+    learner = iter([{"actor_state_dict": {"w": torch.tensor([3.0])}}])
+
+    def save():
+        try:
+            return next(learner)
+        except StopIteration:
+            raise KeyboardInterrupt from None
+
+    point = resume.ResumePoint.__new__(resume.ResumePoint)
+    point.runner, point.env, point.with_env = SimpleNamespace(alg=SimpleNamespace(save=save),
+                                                              logger=None), None, False
+    point.last = None
+    assert point.completed(3) == 3
+    point.capture(3)
+    with pytest.raises(KeyboardInterrupt):
+        point.capture(4)
+    assert point.last.iteration == 3 and point.completed(0) == 4
+    assert torch.equal(point.last.training["actor_state_dict"]["w"], torch.tensor([3.0]))
+
+
 def test_a_save_that_fails_midway_leaves_no_checkpoint_behind(tmp_path, monkeypatch):
     """A run killed while it writes a checkpoint must not leave a truncated model_*.pt that
     --resume would pick as the latest.
@@ -165,7 +193,7 @@ def test_a_save_that_fails_midway_leaves_no_checkpoint_behind(tmp_path, monkeypa
         raise KeyboardInterrupt
 
     point = resume.ResumePoint.__new__(resume.ResumePoint)
-    point.iteration, point.training, point.state = 7, {"actor_state_dict": {}}, None
+    point.last = resume.Capture(7, {"actor_state_dict": {}}, None)
     monkeypatch.setattr(resume.torch, "save", write_half_then_die)
     with pytest.raises(KeyboardInterrupt):
         point.save_last(tmp_path)
