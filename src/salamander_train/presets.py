@@ -16,8 +16,16 @@ PRESET_DIR = data_path("config", "train")
 
 
 
-VALUE_NETWORKS: dict[str, str] = {"separate": "PPO", "shared": SHARED_BACKBONE_PPO}
-"""The algorithm class (rsl-rl-lib's `algorithm.class_name`) for each critic layout."""
+VALUE_NETWORKS: tuple[str, ...] = ("separate", "shared")
+ADVANTAGE_NORMALIZATIONS: tuple[str, ...] = ("batch", "category")
+ALGORITHMS: dict[tuple[str, str], str] = {
+    ("separate", "batch"): "PPO",
+    ("shared", "batch"): SHARED_BACKBONE_PPO,
+    ("separate", "category"): "salamander_train.advantage_groups:CategoryPPO",
+    ("shared", "category"): "salamander_train.advantage_groups:CategorySharedBackbonePPO",
+}
+"""The algorithm class (rsl-rl-lib's `algorithm.class_name`) for each critic layout and
+advantage standardisation."""
 
 
 @dataclass(frozen=True)
@@ -70,8 +78,11 @@ class NetConfig:
 
 @dataclass(frozen=True)
 class PPOConfig:
-    """rsl-rl-lib's PPO arguments, and `learning_rate_steps`: rate changes at given updates of a
-    `fixed` schedule (salamander_train.lr_steps), which is ours and not passed to rsl-rl.
+    """rsl-rl-lib's PPO arguments, and two of ours that are not passed to rsl-rl:
+    `learning_rate_steps`, rate changes at given updates of a `fixed` schedule
+    (salamander_train.lr_steps), and `advantage_normalization`, whether the advantages are
+    standardised over the whole batch (`batch`, rsl-rl's) or within each gait category
+    (`category`, salamander_train.advantage_groups).
     """
 
     num_learning_epochs: int = 20
@@ -86,8 +97,16 @@ class PPOConfig:
     schedule: str = "fixed"
     desired_kl: float = 0.01
     learning_rate_steps: tuple[LearningRateStep, ...] = ()
+    advantage_normalization: str = "batch"
 
     def validate(self):
+        if self.advantage_normalization not in ADVANTAGE_NORMALIZATIONS:
+            yield "advantage_normalization", (f"must be one of {', '.join(ADVANTAGE_NORMALIZATIONS)}, "
+                                              f"got {self.advantage_normalization!r}")
+        yield from self._schedule_problems()
+        yield from self._range_problems()
+
+    def _schedule_problems(self):
         if self.schedule not in ("fixed", "adaptive"):
             yield "schedule", f"must be 'fixed' or 'adaptive', got {self.schedule!r}"
         if self.learning_rate_steps and self.schedule != "fixed":
@@ -96,6 +115,8 @@ class PPOConfig:
                                           f"{self.schedule!r}")
         if (problem := steps_problem(self.learning_rate_steps)) is not None:
             yield "learning_rate_steps", problem
+
+    def _range_problems(self):
         if not 0 < self.gamma <= 1:
             yield "gamma", f"must be in (0, 1], got {self.gamma}"
         if not 0 <= self.lam <= 1:

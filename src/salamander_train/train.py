@@ -36,7 +36,7 @@ from salamander_train.distributed import (
     world_from_env,
 )
 from salamander_train.lr_steps import LearningRateSteps
-from salamander_train.presets import VALUE_NETWORKS, TrainConfig
+from salamander_train.presets import ALGORITHMS, TrainConfig
 from salamander_train.provenance import code_commit, code_dirty
 from salamander_train.resume import ResumePoint, restore, saved_resume_state
 
@@ -44,7 +44,8 @@ from salamander_train.resume import ResumePoint, restore, saved_resume_state
 def runner_config(cfg: TrainConfig) -> dict:
     """The nested dict rsl-rl-lib 5.5 expects, built from a validated preset."""
     net = cfg.network
-    ppo = {k: v for k, v in dataclasses.asdict(cfg.ppo).items() if k != "learning_rate_steps"}
+    ppo = {k: v for k, v in dataclasses.asdict(cfg.ppo).items()
+           if k not in ("learning_rate_steps", "advantage_normalization")}
     symmetry = {"use_data_augmentation": True, "use_mirror_loss": False, "mirror_loss_coeff": 0.0,
                 "data_augmentation_func": "salamander_train.augmentation:augment"}
     return {
@@ -57,7 +58,7 @@ def runner_config(cfg: TrainConfig) -> dict:
                   "distribution_cfg": net.distribution_cfg()},
         "critic": {"class_name": "MLPModel", "hidden_dims": list(net.hidden_dims),
                    "activation": net.activation, "obs_normalization": False},
-        "algorithm": {"class_name": VALUE_NETWORKS[net.value_network], **ppo,
+        "algorithm": {"class_name": ALGORITHMS[net.value_network, cfg.ppo.advantage_normalization], **ppo,
                       "symmetry_cfg": symmetry if cfg.augmentation else None},
     }
 
