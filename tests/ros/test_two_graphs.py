@@ -163,8 +163,12 @@ def test_each_graph_stamps_its_phase_states_with_its_own_clock(run):
     for ns, own, other in ((A, 1, 2), (B, 2, 1)):
         stamps = run.states[ns][:, 0]
         assert np.all(np.diff(stamps) >= 0.0), f"{ns}: phase_state stamps went back"
+        # The newest stamp and the clocks are read at one wall-clock instant, but a loaded machine
+        # delivers phase_state late (up to 1.3 s of sim time seen beside a training run), so the
+        # stamp is judged by which clock it is nearer to; the clocks are HEAD_START or more apart.
         end = run.ends[ns]
-        assert abs(end[0] - end[own]) < 1.0, f"{ns}: newest phase_state stamp, A's and B's clock {end}"
+        assert abs(end[0] - end[own]) < abs(end[0] - end[other]), \
+            f"{ns}: newest phase_state stamp, A's and B's clock {end}"
         assert abs(end[0] - end[other]) > HEAD_START / 2, f"{ns}: newest phase_state stamp, A's and B's clock {end}"
 
 
