@@ -20,20 +20,20 @@ from collections.abc import Callable
 
 import numpy as np
 
-from salamander.constants import LEGS, NUM_PHASES, OBS_LAYOUT, STACK_LENGTH
+from salamander.constants import LEGS, STACK_LENGTH, obs_block
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
 from salamander_train.evaluate import REWARD_WINDOW_S
 from salamander_train.leg_swings import locked_swing_actions, parse_legs, swing_fraction
 from salamander_train.rollout import Command, Rollouts, rollout
 
-PHASE_OBS = sum(width for name, width in OBS_LAYOUT[: [n for n, _ in OBS_LAYOUT].index("phase")])
+PHASE_OBS = obs_block("phase")
 """Index of sin(phi_LF) in the observation."""
 
 
 def phases_from_obs(obs: np.ndarray) -> np.ndarray:
     """The five phases (N, 5) that an observation (N, 20) encodes as (sin, cos) pairs."""
-    sc = np.asarray(obs, dtype=float)[:, PHASE_OBS:PHASE_OBS + 2 * NUM_PHASES]
+    sc = np.asarray(obs, dtype=float)[:, PHASE_OBS]
     return np.arctan2(sc[:, 0::2], sc[:, 1::2])
 
 

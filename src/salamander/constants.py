@@ -57,6 +57,17 @@ OBS_LAYOUT: tuple[tuple[str, int], ...] = (
 """The 20-D observation of the paper, in order, as (name, width) blocks."""
 
 OBS_DIM = sum(width for _, width in OBS_LAYOUT)
+
+
+def obs_block(name: str) -> slice:
+    """Where block `name` of OBS_LAYOUT sits in the observation vector."""
+    start = 0
+    for block, width in OBS_LAYOUT:
+        if block == name:
+            return slice(start, start + width)
+        start += width
+    raise KeyError(f"no observation block {name!r}; the blocks are {[n for n, _ in OBS_LAYOUT]}")
+
 ACTION_DIM = NUM_PHASES
 
 SERVO_NO_LOAD_SPEED = 40.0 / 60.0 * 2.0 * math.pi

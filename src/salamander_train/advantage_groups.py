@@ -13,25 +13,13 @@ command), so the rollout storage needs nothing beyond what rsl-rl keeps.
 import torch
 from rsl_rl.algorithms import PPO
 
-from salamander.constants import OBS_LAYOUT
+from salamander.constants import obs_block
 from salamander.gaits import CATEGORIES, COMMAND_TABLE, GAITS
 from salamander_train.shared_backbone import SharedBackbonePPO
 
 _COMMANDS = torch.as_tensor(COMMAND_TABLE, dtype=torch.float32)
 _CATEGORY_OF_GAIT = torch.tensor([CATEGORIES.index(g.category) for g in GAITS])
-
-
-def _block(name: str) -> slice:
-    """Where block `name` of salamander.constants.OBS_LAYOUT sits in the observation."""
-    start = 0
-    for block, width in OBS_LAYOUT:
-        if block == name:
-            return slice(start, start + width)
-        start += width
-    raise KeyError(name)
-
-
-_COMMAND = _block("command")
+_COMMAND = obs_block("command")
 """The command block [v*_x, v*_y, omega*] of the observation."""
 
 

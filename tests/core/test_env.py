@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 import torch
 
-from salamander.constants import OBS_DIM
+from salamander.constants import OBS_DIM, obs_block
 from salamander.env import EnvConfig, SalamanderEnv
 from salamander.gaits import CATEGORIES, GAITS
 from salamander.sampler import EpisodeSampler
@@ -18,6 +18,14 @@ def test_env_steps_shapes_and_finite(space, obs_dim, act_dim):
         obs, rew, done, extras = env.step(torch.randn(3, act_dim) * 3)
         assert torch.isfinite(obs["policy"]).all() and torch.isfinite(rew).all()
     env.close()
+
+
+def test_observation_blocks_sit_where_the_papers_order_puts_them():
+    # command 3, pose change 3, sin/cos of 5 phases 10, coverage of 4 legs 4: 20 in all
+    assert (obs_block("command"), obs_block("pose_change"), obs_block("phase"), obs_block("coverage")) == (
+        slice(0, 3), slice(3, 6), slice(6, 16), slice(16, 20))
+    with pytest.raises(KeyError, match="phases"):
+        obs_block("phases")
 
 
 def test_episodes_time_out_and_reset():
