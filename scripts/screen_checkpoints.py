@@ -42,6 +42,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--episodes", type=int, default=10)
     ap.add_argument("--duration", type=float, default=100.0)
     ap.add_argument("--out", type=Path, default=None, help="folder for the eval JSONs")
+    ap.add_argument("--robot-config", default=None,
+                    help="the physics to evaluate in (default config/robot.yaml), as eval's")
     args = ap.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",")]
     found = checkpoints(args.run_dir, args.first, args.last, args.every)
@@ -61,7 +63,8 @@ def main(argv: list[str] | None = None) -> int:
             if out is not None and out.is_file():
                 doc = json.loads(out.read_text())
             else:
-                doc = rounded(evaluate(str(path), commands, args.episodes, args.duration, seed))
+                doc = rounded(evaluate(str(path), commands, args.episodes, args.duration, seed,
+                                     robot_config=args.robot_config))
                 if out is not None:
                     atomic_write_text(out, json.dumps(doc, indent=2) + "\n")
             s = bar_summary(doc)

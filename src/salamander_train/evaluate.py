@@ -6,6 +6,7 @@ summed over the first min(duration, 25) s of every rollout.
 """
 
 import argparse
+import dataclasses
 import json
 import math
 import time
@@ -14,6 +15,7 @@ import numpy as np
 
 from salamander.constants import BODY_PARTS, GAIT_PERIOD, LEGS
 from salamander.gaits import GAITS
+from salamander.robot import load_robot_config
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
 from salamander_train.cli import check_output_file, cli_errors, positive, random_seed
@@ -115,10 +117,15 @@ def gait_quality(command: Command, rollouts: Rollouts, robots: slice) -> dict:
 
 
 def evaluate(checkpoint: str, commands: list[Command], episodes: int, duration: float,
-             seed: int, progress: bool = False) -> dict:
-    """Roll out `checkpoint` and return the `eval --json` document."""
+             seed: int, progress: bool = False, robot_config: str | None = None) -> dict:
+    """Roll out `checkpoint` and return the `eval --json` document.
+
+    `robot_config` is a robot YAML like config/robot.yaml (the default): a policy trained with
+    `train --robot-config FILE` is judged in the physics it was trained in.
+    """
     policy = load_any(checkpoint)
-    rollouts = rollout(policy, commands, episodes, duration, seed, progress)
+    robot_cfg = load_robot_config(robot_config)
+    rollouts = rollout(policy, commands, episodes, duration, seed, progress, robot_cfg=robot_cfg)
     window = min(rollouts.duration, REWARD_WINDOW_S)
     results = [(c, summarize(c, rollouts, robots, window)) for c, robots in rollouts.groups()]
     return {
@@ -127,6 +134,7 @@ def evaluate(checkpoint: str, commands: list[Command], episodes: int, duration: 
         "episodes": episodes,
         "duration_s": rollouts.duration,
         "seed": seed,
+        "robot": dataclasses.asdict(robot_cfg),
         "cumulative_reward_window_s": window,
         "gaits": [entry for _, entry in results],
         "success": success_block(results),
@@ -197,7 +205,8 @@ def run(args: argparse.Namespace) -> None:
     t0 = time.perf_counter()
     with cli_errors():
         check_output_file(args.json, "--json")
-        doc = evaluate(args.checkpoint, commands, args.episodes, args.duration, args.seed, progress=True)
+        doc = evaluate(args.checkpoint, commands, args.episodes, args.duration, args.seed, progress=True,
+                       robot_config=args.robot_config)
     wall = time.perf_counter() - t0
     doc["wall_clock_s"] = round(wall, 1)
     doc = rounded(doc)
@@ -223,4 +232,6 @@ def add_parser(sub) -> None:
                         "'none', turn -1/0/1")
     e.add_argument("--seed", type=random_seed, default=0, help="seeds the initial phases")
     e.add_argument("--json", default=None, metavar="OUT", help="write the metrics to this file")
+    e.add_argument("--robot-config", default=None, metavar="FILE",
+                   help="the physics to evaluate in: a robot YAML like config/robot.yaml (the default)")
     e.set_defaults(func=run)

@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from salamander.robot import REPO_CONFIG
 from salamander_train.__main__ import main
 from salamander_train.plots import read_scalars, smooth
 
@@ -45,6 +46,35 @@ def test_eval_custom_command_is_gait_0(smoke_policy, tmp_path):
     assert (g["gait"], g["category"], g["turn"], g["heading_rad"]) == (0, "custom", -1, None)
     assert g["deviation_distance_m"] is not None and g["deviation_angle_deg"] is None
     assert doc["cumulative_reward_window_s"] == 25.0
+
+
+def test_eval_runs_in_the_physics_of_robot_config(smoke_policy, tmp_path):
+    robot_yaml = REPO_CONFIG.read_text()
+    assert "ground_friction: 1.0" in robot_yaml
+    slippery = tmp_path / "robot.yaml"
+    slippery.write_text(robot_yaml.replace("ground_friction: 1.0", "ground_friction: 0.25"))
+    docs = {}
+    for name, extra in (("default", []), ("slippery", ["--robot-config", str(slippery)])):
+        out = tmp_path / f"{name}.json"
+        assert main(["eval", "--checkpoint", str(smoke_policy), "--gaits", "1", "--episodes", "1",
+                     "--duration", "6", "--json", str(out), *extra]) == 0
+        docs[name] = json.loads(out.read_text())
+    assert docs["default"]["robot"]["ground_friction"] == 1.0
+    assert docs["slippery"]["robot"]["ground_friction"] == 0.25
+    assert docs["slippery"]["robot"]["servo"] == docs["default"]["robot"]["servo"]
+    speeds = [docs[n]["gaits"][0]["speed_mps"]["mean"] for n in ("default", "slippery")]
+    assert speeds[0] != speeds[1]  # the same policy and start, another floor
+
+
+def test_eval_refuses_an_invalid_robot_config(smoke_policy, tmp_path, capsys):
+    bad = tmp_path / "robot.yaml"
+    bad.write_text(REPO_CONFIG.read_text().replace("ground_friction: 1.0", "ground_friction: -1"))
+    out = tmp_path / "eval.json"
+    with pytest.raises(SystemExit) as exc:
+        main(["eval", "--checkpoint", str(smoke_policy), "--gaits", "1", "--episodes", "1",
+              "--duration", "1", "--robot-config", str(bad), "--json", str(out)])
+    assert exc.value.code == 2
+    assert "ground_friction" in capsys.readouterr().err and not out.exists()
 
 
 @pytest.mark.parametrize("bad", ["0,1", "23", "1,x", "none,2", "nan,0"])
