@@ -20,7 +20,7 @@ limit), as a learned prop locked to the stride does. It measures what a gait tha
 some legs and props on the others earns, and at what leg coverage.
 
     python scripts/open_loop_gaits.py --gait 3 --per 12 [--mag 0.8] [--threads 2] [--hold-spine]
-        [--props LF,LH --prop-coverage 0.4 [--prop-center 270] [--prop-lock]]
+        [--props LF,LH --prop-coverage 0.4 [--prop-center 270] [--prop-lock]] [--robot-config FILE]
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ import torch
 from salamander.constants import CTRL_DT
 from salamander.env import EnvConfig, SalamanderEnv
 from salamander.pose import body_pose_from_girdles
+from salamander.robot import load_robot_config
 from salamander_train.leg_swings import bang_bang_signs, locked_swing_actions, parse_legs, swing_fraction
 
 DURATION = 25.0  # [s] the paper's cumulative-reward window
@@ -78,13 +79,16 @@ def main() -> None:
     p.add_argument("--prop-center", type=float, default=None,
                    help="the phase [deg] props swing about (default: each draw's initial phase)")
     p.add_argument("--prop-lock", action="store_true", help="props swing in step with the first sweeping leg")
+    p.add_argument("--robot-config", default=None,
+                   help="the physics to run in: a robot YAML like config/robot.yaml (the default)")
     args = p.parse_args()
     props = args.props
     patterns = sign_patterns(args.hold_spine, props)
     n = len(patterns) * args.per
     steps = round(DURATION / CTRL_DT)
     env = SalamanderEnv(EnvConfig(num_envs=n, threads=args.threads, episode_steps=steps + 10,
-                                  gaits=(args.gait,)), seed=args.seed)  # fmt: skip
+                                  gaits=(args.gait,)), load_robot_config(args.robot_config),
+                        seed=args.seed)  # fmt: skip
     if args.hold_spine:
         env.controller.set_phase(held_spine_phases(env.controller.phase))
     if props and args.prop_center is not None:
