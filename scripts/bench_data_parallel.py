@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Benchmark: data-parallel training on this machine's cores, one process against several.
 
-Trains a preset for --iterations updates twice from scratch: one process with --cores threads
-(physics and torch), and --cores processes of one thread each under torchrun (gloo), the same
-global batch both times. Per update it splits rank 0's wall time into collection (env steps
+Trains a preset for --iterations updates four times from scratch, the same global batch each
+time: one process with --cores threads (physics and torch); one process with one thread; one
+process with one torch thread and --cores physics threads (the numbers of a one-thread run: the
+physics gives the same numbers on any thread count); and --cores processes of one thread each
+under torchrun (gloo). Per update it splits rank 0's wall time into collection (env steps
 and actions), learning (PPO epochs without the collectives) and all-reduce (the time inside
 torch.distributed's all_reduce and broadcast: gradient averaging, the KL and learning-rate
 exchange, and any wait for a slower rank), after --skip warm-up updates, and prints the medians
@@ -61,11 +63,16 @@ def _worker(out: Path, argv: list[str]) -> int:
     return code
 
 
-def _launch(processes: int, threads: int, args: argparse.Namespace, work: Path) -> list[list[dict]]:
+CONFIGS = ((1, None, None), (1, 1, 1), (1, 1, None), (None, 1, 1))
+"""(processes, torch threads, physics threads) per configuration; None stands for --cores."""
+
+
+def _launch(processes: int, threads: int, physics: int, args: argparse.Namespace,
+            work: Path) -> list[list[dict]]:
     """One training run; the per-update timings of every rank."""
-    out = Path(tempfile.mkdtemp(prefix=f"{processes}x{threads}_", dir=work))
+    out = Path(tempfile.mkdtemp(prefix=f"{processes}x{threads}x{physics}_", dir=work))
     train = ["train", "--preset", args.preset, "--iterations", str(args.iterations),
-             "--threads", str(threads), "--run-dir", str(out / "run")]
+             "--threads", str(threads), "--physics-threads", str(physics), "--run-dir", str(out / "run")]
     me = [str(Path(__file__).resolve()), "--worker", str(out), "--"]
     if processes == 1:
         cmd = [sys.executable, *me, *train]
@@ -114,14 +121,17 @@ def main() -> int:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(args.repeats):
-            for processes, threads in ((1, args.cores), (args.cores, 1)):
-                ranks = _launch(processes, threads, args, Path(tmp))
-                rows.append(_summary(f"{processes} process x {threads} thread", ranks, batch, args.skip))
+            for config in CONFIGS:
+                processes, threads, physics = (args.cores if n is None else n for n in config)
+                ranks = _launch(processes, threads, physics, args, Path(tmp))
+                label = f"{processes} x {threads} torch, {physics} physics"
+                rows.append(_summary(label, ranks, batch, args.skip))
     print(f"{args.preset}: {cfg.env.num_envs} envs x {cfg.runner.num_steps_per_env} steps = {batch} "
           f"transitions per update, medians of rank 0 over updates {args.skip}..{args.iterations - 1}")
-    print(f"{'config':<24}{'steps/s':>9}{'update s':>10}{'collect s':>11}{'learn s':>9}{'all-reduce s':>14}")
+    print(f"{'processes x threads':<28}{'steps/s':>9}{'update s':>10}{'collect s':>11}{'learn s':>9}"
+          f"{'all-reduce s':>14}")
     for r in rows:
-        print(f"{r['config']:<24}{r['steps_per_s']:>9}{r['update_s']:>10}{r['collection_s']:>11}"
+        print(f"{r['config']:<28}{r['steps_per_s']:>9}{r['update_s']:>10}{r['collection_s']:>11}"
               f"{r['learning_s']:>9}{r['all_reduce_s']:>14}")
     print(json.dumps(rows))
     return 0

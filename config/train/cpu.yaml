@@ -10,10 +10,12 @@ notes:
   learning_rate: "5e-4 instead of 1e-3: the paper's rate goes with batches 13 times larger (scaled by the square root of the batch it is 2.8e-4); with rsl-rl's Beta, 3e-4 swept every leg on forward in five of six seeds against two with 1e-3 but moved the lateral gaits about a thousand updates later; 5e-4 with mode_beta sweeps every leg from update 250 (seed 0)"
   iterations: "4,001 updates (12.8 M control steps) instead of 100,000 episodes (30 M steps): the sideways gaits are the last to reach their headings"
   distribution: "mode_beta instead of rsl-rl's Beta: rsl-rl's Beta collapses to the uniform (mean action 0, no gradient) late in runs with 5e-4 or 1e-3; mode_beta keeps the widest Beta at Beta(2, 2) (docs/TRAINING.md)"
-  threads: "1: a run repeats bit for bit only at a fixed torch thread count, and one thread is the count the preset's seed-0 run was measured with; it leaves the other core to the sim graph or an eval"
+  threads: "1 torch thread: a run repeats bit for bit only at a fixed torch thread count, and one thread is the count the preset's seed-0 run was measured with"
+  physics_threads: "2: the physics gives the same numbers on any thread count, and two threads take the collection of an update from 1.77 s to 1.04 s on two cores (scripts/bench_data_parallel.py)"
 env:
   num_envs: 64
   threads: 1
+  physics_threads: 2
   episode_steps: 300
   action_space: phase
   coverage_reward: true

@@ -29,7 +29,12 @@ class EnvConfig:
     """Environment settings; `train` presets under config/train/ fill these."""
 
     num_envs: int = 64
-    threads: int = 2  # physics worker threads; a training run gives torch as many CPU threads
+    # A training run's torch CPU threads, which fix the order of the learner's float sums (a
+    # seed's run repeats bit for bit at one count), and the physics' worker threads unless
+    # physics_threads names another count: each robot steps its own MjData, so the physics gives
+    # the same numbers on any thread count and a run may change it when it resumes.
+    threads: int = 2
+    physics_threads: int | None = None
     episode_steps: int = EPISODE_STEPS
     action_space: str = "phase"  # "phase" (ours) or "joint" (end-to-end baseline)
     coverage_reward: bool = True  # False: w_6 = 0 (ablation "w/o Cov.")
@@ -46,6 +51,8 @@ class EnvConfig:
             yield "num_envs", f"must be >= 1, got {self.num_envs}"
         if self.threads < 1:
             yield "threads", f"must be >= 1, got {self.threads}"
+        if self.physics_threads is not None and self.physics_threads < 1:
+            yield "physics_threads", f"must be null or >= 1, got {self.physics_threads}"
         if self.episode_steps < 1:
             yield "episode_steps", f"must be >= 1, got {self.episode_steps}"
         if self.action_space not in CONTROLLERS:
@@ -56,6 +63,11 @@ class EnvConfig:
             yield "settle_time", "settle_time must be >= 0 and reset_height > 0"
         if self.gaits is not None and (not self.gaits or not all(1 <= g <= len(GAITS) for g in self.gaits)):
             yield "gaits", f"must be null or gait numbers in 1..{len(GAITS)}, got {list(self.gaits)}"
+
+    @property
+    def physics_thread_count(self) -> int:
+        """The physics' worker threads: `physics_threads`, or `threads` when it is null."""
+        return self.threads if self.physics_threads is None else self.physics_threads
 
 
 class SalamanderEnv(VecEnv):
@@ -68,7 +80,8 @@ class SalamanderEnv(VecEnv):
         self.num_envs = cfg.num_envs
         self.max_episode_length = cfg.episode_steps
         self.robot = Robot(robot_cfg)
-        self.sim = BatchSim(self.robot, cfg.num_envs, self.robot.n_substeps(CTRL_DT), cfg.threads)
+        self.sim = BatchSim(self.robot, cfg.num_envs, self.robot.n_substeps(CTRL_DT),
+                            cfg.physics_thread_count)
         self.settle_steps = round(cfg.settle_time / self.robot.model.opt.timestep)
         controller = controller_class(cfg.action_space)
         self.controller = controller(cfg.num_envs)

@@ -24,6 +24,7 @@ def _configured(args: argparse.Namespace) -> "TrainConfig":
 
     cfg = load_preset(args.preset)
     env_changes = {"num_envs": args.num_envs, "threads": args.threads,
+                   "physics_threads": args.physics_threads,
                    "smoothness_weight": args.smoothness_weight}
     env_changes = {k: v for k, v in env_changes.items() if v is not None}
     if args.no_coverage:
@@ -95,7 +96,11 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--iterations", type=positive(int), default=None, help="override max_iterations")
     t.add_argument("--num-envs", type=positive(int), default=None, help="override env.num_envs")
     t.add_argument("--threads", type=positive(int), default=None,
-                   help="override env.threads (the physics' threads and torch's CPU threads)")
+                   help="override env.threads (torch's CPU threads, and the physics' unless "
+                        "--physics-threads is given)")
+    t.add_argument("--physics-threads", type=positive(int), default=None,
+                   help="override env.physics_threads (the physics' worker threads; a resumed run "
+                        "may change it, the numbers stay the same)")
     t.add_argument("--steps-per-env", type=positive(int), default=None, help="override num_steps_per_env")
     t.add_argument("--smoothness-weight", type=non_negative(float), default=None,
                    help="override env.smoothness_weight (the E2E baseline's action-smoothing weight)")

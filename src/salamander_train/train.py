@@ -108,11 +108,13 @@ def as_read_back(data: dict) -> dict:
     return yaml.safe_load(yaml.safe_dump(data, sort_keys=False))
 
 
-NOT_SETTINGS: tuple[str, ...] = ("preset", "train.notes", "device", "distributed")
+NOT_SETTINGS: tuple[str, ...] = ("preset", "train.notes", "train.env.physics_threads", "device",
+                                 "distributed")
 """config.yaml keys a resumed session may change: the preset's name or path (a renamed copy of
-the same settings trains the same), the preset's free-text notes, the learner's device (a run
-started on a CPU may go on on a GPU) and the number of processes (the batch of all ranks
-together, which the preset sets, stays the same).
+the same settings trains the same), the preset's free-text notes, the physics' thread count
+(the physics gives the same numbers on any), the learner's device (a run started on a CPU may
+go on on a GPU) and the number of processes (the batch of all ranks together, which the preset
+sets, stays the same).
 """
 
 

@@ -121,3 +121,15 @@ def test_negative_smoothness_weight_is_refused_by_name():
 
     with pytest.raises(config.ConfigError, match="smoothness_weight"):
         config.from_dict(EnvConfig, {"smoothness_weight": -0.1}, "test")
+
+
+def test_the_physics_thread_count_defaults_to_threads_and_is_validated_by_name():
+    from salamander import config
+
+    assert EnvConfig(threads=3).physics_thread_count == 3
+    assert EnvConfig(threads=1, physics_threads=2).physics_thread_count == 2
+    env = SalamanderEnv(EnvConfig(num_envs=4, threads=1, physics_threads=2, episode_steps=3))
+    assert env.sim.threads == 2
+    env.close()
+    with pytest.raises(config.ConfigError, match="physics_threads: must be null or >= 1"):
+        config.from_dict(EnvConfig, {"physics_threads": 0}, "test")

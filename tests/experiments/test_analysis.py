@@ -133,6 +133,7 @@ def test_a_run_from_before_a_setting_existed_still_names_its_preset():
     run = as_read_back(dataclasses.asdict(load_preset("cpu")))
     del run["ppo"]["learning_rate_steps"]
     run["env"]["threads"] = 2
+    del run["env"]["physics_threads"]  # not a setting: the physics gives the same numbers on any
     assert infer_preset(run) == ("cpu", {"env.threads": 2})
     run["ppo"]["learning_rate"] = 3e-4
     assert infer_preset(run) == ("custom", {})

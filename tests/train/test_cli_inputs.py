@@ -83,6 +83,7 @@ ROWS: list[tuple[list[str], str]] = [
     (["train", "--seed", "-1"], "argument --seed: must be an integer in 0..4294967295"),
     (["train", "--seed", "4294967296"], "argument --seed"),
     (["train", "--threads", "0"], "argument --threads: must be > 0"),
+    (["train", "--physics-threads", "0"], "argument --physics-threads: must be > 0"),
     (["train", "--steps-per-env", "0"], "argument --steps-per-env: must be > 0"),
     (["train", "--smoothness-weight", "-0.5"], "argument --smoothness-weight: must be >= 0"),
     (["train", "--smoothness-weight", "nan"], "argument --smoothness-weight: must be finite"),
@@ -181,3 +182,6 @@ def test_train_overrides_replace_only_the_named_preset_keys():
     assert default.env.smoothness_weight == 0.05 and default.env.action_space == "phase"
     assert default.env.gaits is None  # the paper's sampler
     assert _configured(build_parser().parse_args(["train", "--gaits", "4,3"])).env.gaits == (4, 3)
+    assert (default.env.threads, default.env.physics_thread_count) == (1, 2)  # the cpu preset's
+    split = _configured(build_parser().parse_args(["train", "--threads", "2", "--physics-threads", "1"]))
+    assert (split.env.threads, split.env.physics_thread_count) == (2, 1)

@@ -46,11 +46,15 @@ def _sessions(run: Path) -> list[dict]:
     return [json.loads(line) for line in (run / "sessions.jsonl").read_text().splitlines()]
 
 
-def test_a_resumed_run_is_the_uninterrupted_run_bit_for_bit(smoke_run, tmp_path):
+@pytest.mark.parametrize("resume_extra", [(), ("--physics-threads", "2")])
+def test_a_resumed_run_is_the_uninterrupted_run_bit_for_bit(resume_extra, smoke_run, tmp_path):
+    """Also when the resumed session steps the physics on another number of threads (the smoke
+    run used one): each robot has its own MjData, so the thread count changes no number.
+    """
     run = tmp_path / "run"
     shutil.copytree(smoke_run, run)
     before = load_checkpoint(latest_checkpoint(run))["iter"]
-    r = cli("train", *TINY, "--iterations", "4", "--run-dir", str(run), "--resume")
+    r = cli("train", *TINY, "--iterations", "4", "--run-dir", str(run), "--resume", *resume_extra)
     assert r.returncode == 0, r.stderr[-2000:]
     after = latest_checkpoint(run)
     assert load_checkpoint(after)["iter"] == 3 and before == 1

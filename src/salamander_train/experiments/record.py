@@ -32,7 +32,7 @@ from salamander_train.presets import PRESET_DIR, TrainConfig, load_preset
 from salamander_train.provenance import code_commit
 from salamander_train.rollout import Command, Rollouts, rollout, rollout_sequence
 from salamander_train.tb_scalars import Series, read_all_scalars
-from salamander_train.train import as_read_back, latest_checkpoint
+from salamander_train.train import NOT_SETTINGS, as_read_back, latest_checkpoint
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,7 +108,8 @@ def infer_preset(train_cfg: dict) -> tuple[str, dict]:
             overrides = {f"{part}.{k}": v for part in ("env", "runner")
                          for k, v in train_cfg[part].items()
                          if k in preset[part] and preset[part][k] != v
-                         and k not in ("action_space", "coverage_reward")}
+                         and k not in ("action_space", "coverage_reward")
+                         and f"train.{part}.{k}" not in NOT_SETTINGS}
             return path.stem, overrides
     return "custom", {}
 
