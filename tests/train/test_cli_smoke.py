@@ -46,13 +46,15 @@ def _sessions(run: Path) -> list[dict]:
     return [json.loads(line) for line in (run / "sessions.jsonl").read_text().splitlines()]
 
 
-@pytest.mark.parametrize("resume_extra", [(), ("--physics-threads", "2")])
+@pytest.mark.parametrize("resume_extra", [(), ("--physics-threads", "1")])
 def test_a_resumed_run_is_the_uninterrupted_run_bit_for_bit(resume_extra, smoke_run, tmp_path):
-    """Also when the resumed session steps the physics on another number of threads (the smoke
-    run used one): each robot has its own MjData, so the thread count changes no number.
+    """Also when the resumed session steps the physics on another number of threads than the
+    run's (the cpu preset's two): each robot has its own MjData, so the count changes no number.
     """
     run = tmp_path / "run"
     shutil.copytree(smoke_run, run)
+    recorded = yaml.safe_load((run / "config.yaml").read_text())["train"]["env"]["physics_threads"]
+    assert recorded == 2  # the resume's --physics-threads 1 is another count
     before = load_checkpoint(latest_checkpoint(run))["iter"]
     r = cli("train", *TINY, "--iterations", "4", "--run-dir", str(run), "--resume", *resume_extra)
     assert r.returncode == 0, r.stderr[-2000:]
