@@ -34,8 +34,9 @@ import torch
 
 from salamander.constants import CTRL_DT
 from salamander.env import EnvConfig, SalamanderEnv
-from salamander.pose import body_pose_from_girdles, wrap_angle
+from salamander.pose import body_pose_from_girdles
 from salamander.robot import load_robot_config
+from salamander_train import metrics
 from salamander_train.leg_swings import bang_bang_signs, locked_swing_actions, parse_legs, swing_fraction
 
 DURATION = 25.0  # [s] the paper's cumulative-reward window
@@ -98,7 +99,7 @@ def main() -> None:
     phase0 = env.controller.phase.copy()
     action = torch.as_tensor(np.repeat(patterns, args.per, axis=0) * args.mag, dtype=torch.float32)
     pose0 = body_pose_from_girdles(env.sim.front, env.sim.hind)
-    yaw_prev, turned = pose0[:, 2].copy(), np.zeros(n)  # yaw summed step by step: a spin passes ±π
+    poses = [pose0]  # every step's pose: a spin's yaw passes ±π
     total = np.zeros(n)
     started = time.monotonic()
     center, cols = phase0[:, list(props)], list(props)
@@ -114,16 +115,14 @@ def main() -> None:
                 np.sign(action[:, cols].numpy()), env.controller.phase[:, cols], center,
                 args.prop_coverage), dtype=torch.float32)
         total += env.step(action)[1].numpy()
-        yaw = body_pose_from_girdles(env.sim.front, env.sim.hind)[:, 2]
-        turned += wrap_angle(yaw - yaw_prev)
-        yaw_prev = yaw
-    pose1 = body_pose_from_girdles(env.sim.front, env.sim.hind)
+        poses.append(body_pose_from_girdles(env.sim.front, env.sim.hind))
+    pose1 = poses[-1]
     coverage = env.controller.coverage().mean(axis=1)  # mean leg coverage over the last T*
     env.close()
     d = pose1[:, :2] - pose0[:, :2]
     c, s = np.cos(pose0[:, 2]), np.sin(pose0[:, 2])
     v_body = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1) / DURATION
-    yaw_rate = turned / DURATION
+    yaw_rate = metrics.yaw_rate_rps(np.stack(poses, axis=1), DURATION)
     print(f"gait {args.gait}: {n} rollouts of {DURATION:g} s at |a| = {args.mag} in "
           f"{time.monotonic() - started:.0f} s; reward mean {total.mean():.2f}, best {total.max():.2f}")
     print("best rollouts (phase relative to LF in degrees, order LF LH RF RH S):")
