@@ -8,6 +8,11 @@ network that serves all 22 commands learns them with 0.44 of their share of the 
 Standardised within each category, every category pulls with the weight of its samples. The
 category of a sample is read from the command block of its observation (its nearest repertoire
 command), so the rollout storage needs nothing beyond what rsl-rl keeps.
+
+A preset's `ppo.category_advantages_from` can keep rsl-rl's batch-wide standardisation for the
+first updates of a run: with it from update 0 every command settles on the lateral commands'
+two-leg drive, with the batch's the run settles on the forward trot, and switched once the trot
+is set the sideways commands reach their headings with it (docs/TRAINING.md).
 """
 
 import torch
@@ -42,9 +47,27 @@ def standardise_within(values: torch.Tensor, groups: torch.Tensor) -> torch.Tens
 
 
 class CategoryAdvantages:
-    """Replaces PPO's batch-wide advantage standardisation by one within each gait category."""
+    """Replaces PPO's batch-wide advantage standardisation by one within each gait category, from
+    update `first_update` on (0 unless `schedule_categories` says otherwise).
+
+    The runner calls `compute_returns` once per update, so the algorithm counts its own updates
+    from the index `schedule_categories` gives it (a resumed run's next update).
+    """
+
+    first_update: int = 0
+    next_update: int = 0
+
+    def schedule_categories(self, first_update: int, next_update: int) -> None:
+        """Standardise within categories from update `first_update` on; the next
+        `compute_returns` is update `next_update`'s.
+        """
+        self.first_update, self.next_update = first_update, next_update
 
     def compute_returns(self, obs) -> None:
+        update, self.next_update = self.next_update, self.next_update + 1
+        if update < self.first_update:
+            super().compute_returns(obs)
+            return
         per_mini_batch = self.normalize_advantage_per_mini_batch
         self.normalize_advantage_per_mini_batch = True  # rsl-rl then leaves the advantages raw
         try:

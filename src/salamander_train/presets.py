@@ -82,7 +82,8 @@ class PPOConfig:
     `learning_rate_steps`, rate changes at given updates of a `fixed` schedule
     (salamander_train.lr_steps), and `advantage_normalization`, whether the advantages are
     standardised over the whole batch (`batch`, rsl-rl's) or within each gait category
-    (`category`, salamander_train.advantage_groups).
+    (`category`, salamander_train.advantage_groups), the latter from update
+    `category_advantages_from` on (the updates before it standardise over the batch).
     """
 
     num_learning_epochs: int = 20
@@ -98,11 +99,17 @@ class PPOConfig:
     desired_kl: float = 0.01
     learning_rate_steps: tuple[LearningRateStep, ...] = ()
     advantage_normalization: str = "batch"
+    category_advantages_from: int = 0
 
     def validate(self):
         if self.advantage_normalization not in ADVANTAGE_NORMALIZATIONS:
             yield "advantage_normalization", (f"must be one of {', '.join(ADVANTAGE_NORMALIZATIONS)}, "
                                               f"got {self.advantage_normalization!r}")
+        if self.category_advantages_from < 0:
+            yield "category_advantages_from", f"must be >= 0, got {self.category_advantages_from}"
+        if self.category_advantages_from > 0 and self.advantage_normalization != "category":
+            yield "category_advantages_from", ("applies to advantage_normalization 'category' "
+                                               f"only, got {self.advantage_normalization!r}")
         yield from self._schedule_problems()
         yield from self._range_problems()
 

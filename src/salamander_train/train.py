@@ -22,6 +22,7 @@ from salamander.env import SalamanderEnv
 from salamander.policy_io import PolicyFileError, load_checkpoint
 from salamander.robot import RobotConfig, load_robot_config
 from salamander.state import StateError
+from salamander_train.advantage_groups import CategoryAdvantages
 from salamander_train.cli import UsageError
 from salamander_train.distributed import (
     DataParallelRunner,
@@ -45,7 +46,7 @@ def runner_config(cfg: TrainConfig) -> dict:
     """The nested dict rsl-rl-lib 5.5 expects, built from a validated preset."""
     net = cfg.network
     ppo = {k: v for k, v in dataclasses.asdict(cfg.ppo).items()
-           if k not in ("learning_rate_steps", "advantage_normalization")}
+           if k not in ("learning_rate_steps", "advantage_normalization", "category_advantages_from")}
     symmetry = {"use_data_augmentation": True, "use_mirror_loss": False, "mirror_loss_coeff": 0.0,
                 "data_augmentation_func": "salamander_train.augmentation:augment"}
     return {
@@ -307,6 +308,8 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         with open(log_path, "a") as log_file, contextlib.redirect_stdout(log_file):
             runner, resume_point, start, how = _start_runner(cfg, env, run_dir, device, ckpt,
                                                              checkpoint, world)
+            if isinstance(runner.alg, CategoryAdvantages):
+                runner.alg.schedule_categories(cfg.ppo.category_advantages_from, start)
             if cfg.ppo.learning_rate_steps:
                 LearningRateSteps(runner.alg, cfg.ppo.learning_rate, cfg.ppo.learning_rate_steps,
                                   start)

@@ -3,12 +3,14 @@ weight of its samples, whatever the spread of its returns.
 """
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
 import yaml
 from rsl_rl.runners import OnPolicyRunner
+from train_cli import cli
 
 from salamander import config
 from salamander.env import SalamanderEnv
@@ -112,3 +114,89 @@ def test_an_unknown_advantage_normalization_is_refused_by_name(tmp_path):
     with pytest.raises(config.ConfigError,
                        match=r"ppo\.advantage_normalization: must be one of batch, category"):
         load_preset(str(path))
+
+
+def _rollout(runner: OnPolicyRunner, env: SalamanderEnv) -> None:
+    alg, obs = runner.alg, env.get_observations()
+    with torch.inference_mode():
+        for _ in range(8):
+            obs, rew, dones, extras = env.step(alg.act(obs))
+            alg.process_env_step(obs, rew, dones, extras)
+    runner.last_obs = obs
+
+
+def test_updates_before_category_advantages_from_standardise_over_the_batch():
+    """Scheduled from update 3, a run resumed at update 2 standardises its update 2 over the whole
+    batch as rsl-rl does, and its update 3 within each category."""
+    runner, env = _runner("separate", "category")
+    try:
+        _rollout(runner, env)
+        alg, st = runner.alg, runner.alg.storage
+        alg.schedule_categories(first_update=3, next_update=2)
+        alg.compute_returns(runner.last_obs)
+        raw = (st.returns - st.values).squeeze(-1)
+        batch = (raw - raw.mean()) / (raw.std() + 1e-8)
+        torch.testing.assert_close(st.advantages.squeeze(-1), batch)
+        alg.compute_returns(runner.last_obs)  # update 3: the same rollout, within categories
+        groups = command_categories(st.observations["policy"][..., :3])
+        torch.testing.assert_close(st.advantages.squeeze(-1), standardise_within(raw, groups))
+        assert alg.next_update == 4
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize(("ppo", "message"), [
+    ({"advantage_normalization": "category", "category_advantages_from": -1},
+     r"ppo\.category_advantages_from: must be >= 0, got -1"),
+    ({"advantage_normalization": "batch", "category_advantages_from": 5},
+     r"ppo\.category_advantages_from: applies to advantage_normalization 'category' only"),
+])
+def test_a_bad_category_advantages_from_is_refused_by_name(tmp_path, ppo, message):
+    data = config.to_dict(load_preset("cpu"))
+    data["ppo"] |= ppo
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(config.ConfigError, match=message):
+        load_preset(str(path))
+
+
+TINY = ["--num-envs", "8", "--steps-per-env", "8", "--threads", "1", "--seed", "0"]
+
+
+def _tiny_preset(tmp_path: Path, name: str, **ppo) -> str:
+    data = config.to_dict(load_preset("cpu"))
+    data["ppo"] |= ppo
+    data["network"]["hidden_dims"] = [16, 8]
+    data["runner"]["save_interval"] = 1
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def _actor(run: Path, update: int) -> dict[str, torch.Tensor]:
+    return torch.load(run / f"model_{update}.pt", weights_only=True)["actor_state_dict"]
+
+
+def _same(a: dict[str, torch.Tensor], b: dict[str, torch.Tensor]) -> bool:
+    return all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_a_run_switches_to_category_advantages_at_the_update_its_preset_names(tmp_path):
+    """With `category_advantages_from: 2` updates 0-1 are the batch-standardised run's bit for bit
+    and update 2 is not; a run stopped after update 1 and resumed switches at the same update as
+    the uninterrupted one."""
+    batch = _tiny_preset(tmp_path, "batch")
+    scheduled = _tiny_preset(tmp_path, "scheduled", advantage_normalization="category",
+                             category_advantages_from=2)
+    runs = {name: tmp_path / name for name in ("batch", "whole", "resumed")}
+    for name, preset, iterations in (("batch", batch, "3"), ("whole", scheduled, "3"),
+                                     ("resumed", scheduled, "2")):
+        done = cli("train", "--preset", preset, "--iterations", iterations, "--run-dir",
+                   str(runs[name]), *TINY)
+        assert done.returncode == 0, done.stderr[-2000:]
+    done = cli("train", "--preset", scheduled, "--iterations", "3", "--run-dir",
+               str(runs["resumed"]), "--resume", *TINY)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert _same(_actor(runs["batch"], 1), _actor(runs["whole"], 1))
+    assert not _same(_actor(runs["batch"], 2), _actor(runs["whole"], 2))
+    assert _same(_actor(runs["whole"], 2), _actor(runs["resumed"], 2))
