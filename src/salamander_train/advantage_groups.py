@@ -12,7 +12,8 @@ command), so the rollout storage needs nothing beyond what rsl-rl keeps.
 A preset's `ppo.category_advantages_from` can keep rsl-rl's batch-wide standardisation for the
 first updates of a run: with it from update 0 every command settles on the lateral commands'
 two-leg drive, with the batch's the run settles on the forward trot, and switched once the trot
-is set the sideways commands reach their headings with it (docs/TRAINING.md).
+is set every leg keeps sweeping while the sideways headings move toward their commands
+(docs/TRAINING.md).
 """
 
 import torch

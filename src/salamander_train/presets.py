@@ -1,7 +1,8 @@
 """Training presets: YAML under config/train/, validated into dataclasses on load."""
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 from rsl_rl.utils import resolve_nn_activation
 
@@ -100,6 +101,13 @@ class PPOConfig:
     learning_rate_steps: tuple[LearningRateStep, ...] = ()
     advantage_normalization: str = "batch"
     category_advantages_from: int = 0
+    OWN_KEYS: ClassVar[tuple[str, ...]] = ("learning_rate_steps", "advantage_normalization",
+                                           "category_advantages_from")
+    """The settings that are ours, not rsl-rl's PPO arguments."""
+
+    def rsl_rl_args(self) -> dict:
+        """The keyword arguments of rsl-rl's PPO (the `algorithm` section of its config)."""
+        return {k: v for k, v in asdict(self).items() if k not in self.OWN_KEYS}
 
     def validate(self):
         if self.advantage_normalization not in ADVANTAGE_NORMALIZATIONS:

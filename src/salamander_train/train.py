@@ -45,8 +45,6 @@ from salamander_train.resume import ResumePoint, restore, saved_resume_state
 def runner_config(cfg: TrainConfig) -> dict:
     """The nested dict rsl-rl-lib 5.5 expects, built from a validated preset."""
     net = cfg.network
-    ppo = {k: v for k, v in dataclasses.asdict(cfg.ppo).items()
-           if k not in ("learning_rate_steps", "advantage_normalization", "category_advantages_from")}
     symmetry = {"use_data_augmentation": True, "use_mirror_loss": False, "mirror_loss_coeff": 0.0,
                 "data_augmentation_func": "salamander_train.augmentation:augment"}
     return {
@@ -59,7 +57,8 @@ def runner_config(cfg: TrainConfig) -> dict:
                   "distribution_cfg": net.distribution_cfg()},
         "critic": {"class_name": "MLPModel", "hidden_dims": list(net.hidden_dims),
                    "activation": net.activation, "obs_normalization": False},
-        "algorithm": {"class_name": ALGORITHMS[net.value_network, cfg.ppo.advantage_normalization], **ppo,
+        "algorithm": {"class_name": ALGORITHMS[net.value_network, cfg.ppo.advantage_normalization],
+                      **cfg.ppo.rsl_rl_args(),
                       "symmetry_cfg": symmetry if cfg.augmentation else None},
     }
 
