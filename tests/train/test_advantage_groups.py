@@ -69,18 +69,25 @@ def _runner(value_network: str, normalization: str) -> tuple[OnPolicyRunner, Sal
     return OnPolicyRunner(env, runner_config(cfg), log_dir=None, device="cpu"), env
 
 
+def _rollout(runner: OnPolicyRunner, env: SalamanderEnv) -> None:
+    """Eight steps of the stochastic policy into the rollout storage, as training collects them."""
+    alg, obs = runner.alg, env.get_observations()
+    with torch.inference_mode():
+        for _ in range(8):
+            obs, rew, dones, extras = env.step(alg.act(obs))
+            alg.process_env_step(obs, rew, dones, extras)
+    runner.last_obs = obs
+
+
 @pytest.mark.parametrize(("value_network", "algorithm"),
                          [("separate", CategoryPPO), ("shared", CategorySharedBackbonePPO)])
 def test_a_rollouts_advantages_have_mean_0_std_1_in_every_category(value_network, algorithm):
     runner, env = _runner(value_network, "category")
     try:
         assert type(runner.alg) is algorithm
-        alg, obs = runner.alg, env.get_observations()
-        with torch.inference_mode():
-            for _ in range(8):
-                obs, rew, dones, extras = env.step(alg.act(obs))
-                alg.process_env_step(obs, rew, dones, extras)
-            alg.compute_returns(obs)
+        _rollout(runner, env)
+        alg = runner.alg
+        alg.compute_returns(runner.last_obs)
         st = alg.storage
         adv = st.advantages.squeeze(-1)
         groups = command_categories(st.observations["policy"][..., :3])
@@ -114,15 +121,6 @@ def test_an_unknown_advantage_normalization_is_refused_by_name(tmp_path):
     with pytest.raises(config.ConfigError,
                        match=r"ppo\.advantage_normalization: must be one of batch, category"):
         load_preset(str(path))
-
-
-def _rollout(runner: OnPolicyRunner, env: SalamanderEnv) -> None:
-    alg, obs = runner.alg, env.get_observations()
-    with torch.inference_mode():
-        for _ in range(8):
-            obs, rew, dones, extras = env.step(alg.act(obs))
-            alg.process_env_step(obs, rew, dones, extras)
-    runner.last_obs = obs
 
 
 def test_updates_before_category_advantages_from_standardise_over_the_batch():
