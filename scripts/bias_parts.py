@@ -23,7 +23,7 @@ import numpy as np
 from salamander.constants import BODY_PARTS, STACK_LENGTH
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
-from salamander_train.evaluate import REWARD_WINDOW_S, summarize
+from salamander_train.evaluate import REWARD_WINDOW_S, reward_window_steps, summarize
 from salamander_train.rollout import Command, rollout
 
 
@@ -62,7 +62,7 @@ def row(label: str, command: Command, policy: Callable, episodes: int, duration:
     """One table row: the means over `episodes` rollouts of `policy` on `command`."""
     r = rollout(policy, [command], episodes, duration, seed)
     s = summarize(command, r, slice(0, episodes), REWARD_WINDOW_S)
-    window = round(min(r.duration, REWARD_WINDOW_S) / r.dt)
+    window = reward_window_steps(r)
     last = r.reward[:, -window:].sum(axis=1).mean()
     coverage = metrics.leg_coverage(r.phase, window=STACK_LENGTH).mean()
     mean = {key: s[key]["mean"] for key in ("cumulative_reward", "deviation_angle_deg",

@@ -31,7 +31,7 @@ from salamander.constants import LEGS
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
 from salamander_train.equivariance import representations
-from salamander_train.evaluate import REWARD_WINDOW_S, parse_gaits
+from salamander_train.evaluate import parse_gaits, reward_window_steps
 from salamander_train.rollout import Command, rollout
 
 SWEEP_CYCLES = 0.05
@@ -116,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     policy = group_averaged(base, base.action_space) if args.symmetrize else base
     commands = [Command.from_gait(g) for g in args.gaits]
     r = rollout(policy, commands, args.episodes, args.duration, args.seed)
-    window = round(min(r.duration, REWARD_WINDOW_S) / r.dt)
+    window = reward_window_steps(r)
     print(f"{args.checkpoint}{' (group-averaged)' if args.symmetrize else ''}: "
           f"{args.episodes} x {r.duration:.0f} s, eval seed {args.seed}; legs {' '.join(LEGS)}")
     print("| gait | legs | rollouts | body-frame error [deg] | cycles/s | LF-LH, LF-RF, LF-RH [deg] "

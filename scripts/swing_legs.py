@@ -23,7 +23,7 @@ import numpy as np
 from salamander.constants import LEGS, STACK_LENGTH, obs_block
 from salamander_train import metrics
 from salamander_train.checkpoint import load_any
-from salamander_train.evaluate import REWARD_WINDOW_S
+from salamander_train.evaluate import reward_window_steps
 from salamander_train.leg_swings import locked_swing_actions, parse_legs, swing_fraction
 from salamander_train.rollout import Command, Rollouts, rollout
 
@@ -87,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
     policy = load_any(args.checkpoint)
     grid = np.array(list(itertools.product(np.arange(args.lags) * 2 * np.pi / args.lags, repeat=len(legs))))
     alone = rollout(policy, [command], 1, args.duration, args.seed)
-    window = round(min(alone.duration, REWARD_WINDOW_S) / alone.dt)
+    window = reward_window_steps(alone)
     settled = alone.phase[0, metrics.settled_start(alone.phase.shape[1], 0.5):]
     center = (np.radians(args.center) if args.center is not None
               else np.array([metrics.circular_mean_std(settled[:, i])["mean"] for i in legs]))

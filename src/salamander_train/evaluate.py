@@ -27,6 +27,11 @@ REWARD_WINDOW_S = 25.0
 """The paper's cumulative-reward protocol: 25 s per rollout."""
 
 
+def reward_window_steps(rollouts: Rollouts) -> int:
+    """Control steps in the paper's 25 s reward window, or the whole rollout if it is shorter."""
+    return round(min(rollouts.duration, REWARD_WINDOW_S) / rollouts.dt)
+
+
 def parse_gait_sequence(text: str) -> list[int]:
     """Comma-separated repertoire numbers, in order, repeats allowed (e.g. 1,4,2,3,5,6)."""
     try:
