@@ -99,6 +99,21 @@ def yaw_rate_rps(pose: np.ndarray, duration: float) -> np.ndarray:
     return net_yaw_change(pose) / duration
 
 
+def mean_abs_yaw_change(pose: np.ndarray, lag: int, last: int) -> np.ndarray:
+    """(N,) mean over the last `last` poses of |psi(t) - psi(t - lag)| [rad] (yaw unwrapped).
+
+    At `lag` = the pose stack's length this is the |Delta psi| that r_u_turn charges. The stack
+    spans T* on the paper's assumption that gaits are T*-periodic: over exactly one stride the
+    yaw that swings within the stride cancels and only the net yaw is left, while over a window
+    that is not a whole stride part of the swing stays in. Comparing lag = T* with lag = the
+    gait's own stride tells the two apart.
+    """
+    yaw = unwrapped_yaw(np.asarray(pose, dtype=float)[..., 2])
+    if lag < 1 or last < 1 or lag + last > yaw.shape[1]:
+        raise ValueError(f"lag {lag} + last {last} poses must be >= 1 each and fit in {yaw.shape[1]}")
+    return np.abs(yaw[:, -last:] - yaw[:, -last - lag:yaw.shape[1] - lag]).mean(axis=1)
+
+
 def cumulative_reward(reward: np.ndarray, dt: float, window_s: float) -> np.ndarray:
     """(N,) undiscounted sum of the per-step rewards over the first `window_s` seconds."""
     steps = min(reward.shape[1], max(1, round(window_s / dt)))

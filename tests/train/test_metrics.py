@@ -109,6 +109,25 @@ def test_yaw_rate_unwraps_across_pi():
     assert metrics.net_yaw_change(pose)[0] == pytest.approx(turns[-1])
 
 
+def test_yaw_change_over_a_whole_stride_keeps_only_the_net_yaw():
+    """yaw = a t + A sin(2 pi t / P), P = 10 steps: over a lag of P the swing cancels (a P left);
+    over P / 2 with a = 0 it is 2 A |sin(2 pi t / 10)|, and over the ten phases of a stride
+    |sin| takes 0 twice and sin 36 deg and sin 72 deg four times each."""
+    t = np.arange(61.0)
+    a, amp = 0.01, 0.2
+    swinging = np.stack([np.zeros_like(t), np.zeros_like(t), a * t + amp * np.sin(2 * np.pi * t / 10)], axis=1)
+    wrapped = swinging.copy()
+    wrapped[:, 2] = (wrapped[:, 2] + 3.0 + np.pi) % (2 * np.pi) - np.pi  # measured yaw wraps at +-pi
+    for pose in (swinging[None], wrapped[None]):
+        assert metrics.mean_abs_yaw_change(pose, lag=10, last=30)[0] == pytest.approx(a * 10)
+    still = swinging.copy()
+    still[:, 2] = amp * np.sin(2 * np.pi * t / 10)
+    expected = 2 * amp * 4 * (math.sin(math.radians(36)) + math.sin(math.radians(72))) / 10
+    assert metrics.mean_abs_yaw_change(still[None], lag=5, last=50)[0] == pytest.approx(expected)
+    with pytest.raises(ValueError, match="fit in 61"):
+        metrics.mean_abs_yaw_change(still[None], lag=20, last=50)
+
+
 def test_cumulative_reward_window_and_mean_std():
     reward = np.array([[1.0, 2.0, 3.0, 4.0], [0.0, 0.0, 1.0, 1.0]])
     np.testing.assert_allclose(metrics.cumulative_reward(reward, 0.1, 0.2), [3.0, 0.0])
