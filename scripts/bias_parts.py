@@ -56,6 +56,7 @@ def parse_biases(text: str) -> list[tuple[str, np.ndarray]]:
                 bias[:NUM_LEGS] += amount
             else:
                 bias[BODY_PARTS.index(name)] += amount
+        bias = bias.round(9)  # 0.3 - 0.1 - 0.2 is 0, not -3e-17
         sets.append((set_label(bias), bias))
     if not sets:
         raise argparse.ArgumentTypeError(f"{text!r}: no PART:BIAS items")

@@ -22,6 +22,7 @@ def test_sets_name_their_parts_and_biases(script):
     np.testing.assert_allclose(sets[1][1], [0.0, 0.0, 0.0, 0.0, 0.05])
     np.testing.assert_allclose(sets[2][1], [0.09, 0.09, -0.01, 0.09, 0.0])  # biases on one part add
     assert script.parse_biases("RF:0")[0][0] == "none"
+    assert script.parse_biases("legs:0.3/RF:-0.1/RF:-0.2")[0][0] == "LF +0.30 LH +0.30 RH +0.30"
 
 
 @pytest.mark.parametrize("text", ["XX:0.1", "RF", "RF:abc", "RF:nan", "RF:3", ",", "RF:0.1/"])
