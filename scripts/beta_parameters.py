@@ -21,7 +21,7 @@ import sys
 import numpy as np
 import torch
 
-from salamander.beta_mode import mode_beta_parameters
+from salamander.beta_mode import ModeBetaMean, mode_beta_parameters
 from salamander.constants import BODY_PARTS
 from salamander.policy_metadata import MODE_BETA
 from salamander_train import metrics
@@ -30,16 +30,19 @@ from salamander_train.evaluate import parse_gaits
 from salamander_train.rollout import Command, rollout
 
 NEAR_BOUND = 0.05  # [omega_max] a mode this close to +-1 counts as at the bound
+_LOW, _HIGH = MODE_BETA["action_range"]
+ACTION_RANGE_MAP = (_HIGH - _LOW, _LOW)  # [0, 1] -> the action range: scale, offset
 
 
 def beta_parameters(mlp_output: torch.Tensor, min_concentration: float) -> dict[str, np.ndarray]:
     """Signed mode, concentration k and mean action on [-1, 1], each (..., parts), from raw
-    outputs [..., 2, parts]: the mode_beta map, with the range of rsl-rl's Beta on [-1, 1].
+    outputs [..., 2, parts]; the mean is the deployed deterministic action (`ModeBetaMean`).
     """
     alpha, beta = mode_beta_parameters(mlp_output, min_concentration)
     k = alpha + beta - 2.0  # >= min_concentration > 0
-    return {"mode": (2.0 * (alpha - 1.0) / k - 1.0).numpy(), "concentration": k.numpy(),
-            "mean": (2.0 * alpha / (alpha + beta) - 1.0).numpy()}
+    mean = ModeBetaMean(min_concentration, *ACTION_RANGE_MAP)(mlp_output)
+    return {"mode": ((alpha - 1.0) / k * ACTION_RANGE_MAP[0] + ACTION_RANGE_MAP[1]).numpy(),
+            "concentration": k.numpy(), "mean": mean.numpy()}
 
 
 def part_rows(params: dict[str, np.ndarray], cycles: np.ndarray) -> list[str]:
