@@ -23,7 +23,10 @@
     pose_timeout: 0.5         # [s] no body_pose / phase_state for this long -> zero velocities
     period_tolerance: 0.01    # [s] warn when the mean control period drifts from 0.1 s by more
     reset_stacks_on_command: true
-    trigger: timer            # timer: 0.1 s timer; pose: first body_pose past the period boundary
+    # The low-latency chain (pose to joint targets in ~3 ms); run_graph.py --chain timers (or
+    # chain:=timers) runs it on its timers instead (salamander_bringup.graph.CHAINS says when).
+    trigger: pose             # pose: first body_pose past the period boundary; timer: 0.1 s timer
+    executor: events          # rclpy's EventsExecutor; single_threaded: its SingleThreadedExecutor
 /**/tg_node:
   ros__parameters:
     use_sim_time: true
@@ -32,5 +35,6 @@
     ramp_time: 0.5            # [s] from the largest phase velocity to zero
     initial_phase: [0.0, 0.0, 0.0, 0.0, 0.0]   # LF, LH, RF, RH, S [rad]
     period_tolerance: 0.004   # [s]
-    apply_on_arrival: false   # true: a new phase_velocity leaves as targets on arrival (docs/GRAPH.md)
+    apply_on_arrival: true    # a new phase_velocity leaves as targets on arrival; false: at the next tick
+    executor: events
     robot_config: ""          # target margin and max_rate from config/robot.yaml

@@ -84,6 +84,9 @@ def parsed_options() -> tuple[argparse.Namespace, dict[str, str]]:
     parser.add_argument("--real-time-factor", type=option(REAL_TIME_FACTOR), default=None,
                         help=f"sim only: overrides config/sim.yaml's real_time_factor ({REAL_TIME_FACTOR})")
     parser.add_argument("--policy", default=None, help="policy directory (default: policies/default)")
+    parser.add_argument("--chain", choices=list(graph.CHAINS), default=graph.DEFAULT_CHAIN,
+                        help="what drives the control chain: events (the parameter files' low-latency "
+                             "chain, the default) or the nodes' timers")
     parser.add_argument("--record", type=Path, default=None, metavar="FILE.mcap",
                         help="also record the graph's topics to this MCAP file (docs/INTERFACES.md)")
     args = parser.parse_args()
@@ -105,11 +108,11 @@ def parsed_options() -> tuple[argparse.Namespace, dict[str, str]]:
 def main() -> int:
     args, dds = parsed_options()
     os.environ.update(dds)  # for the node processes and anything else this script starts
-    overrides: dict[str, dict] = {}
+    overrides = {node: dict(params) for node, params in graph.chain(args.chain).items()}
     if args.real_time_factor is not None:  # a float: `-p x:=3` would make it an integer parameter
-        overrides["sim_node"] = {"real_time_factor": float(args.real_time_factor)}
+        overrides.setdefault("sim_node", {})["real_time_factor"] = float(args.real_time_factor)
     if args.policy is not None:
-        overrides["policy_node"] = {"policy": str(Path(args.policy).resolve())}
+        overrides.setdefault("policy_node", {})["policy"] = str(Path(args.policy).resolve())
     stopping = False
 
     def on_signal(signum, frame):

@@ -7,6 +7,8 @@ env:
   episode_steps: 300
   action_space: phase
   coverage_reward: true
+  commands: paper  # the paper's 22 commands (robust.yaml: any heading)
+  randomization: null  # the paper's method: config/robot.yaml's physics (robust.yaml: ranges)
 network:
   hidden_dims: [256, 128, 64]  # paper: [1024, 512, 256]; about 1/10 of the update cost
   activation: elu

@@ -5,6 +5,8 @@ env:
   episode_steps: 300
   action_space: phase
   coverage_reward: true
+  commands: paper  # the paper's 22 commands (robust.yaml: any heading)
+  randomization: null  # the paper's method: config/robot.yaml's physics (robust.yaml: ranges)
 network:
   hidden_dims: [1024, 512, 256]
   activation: elu

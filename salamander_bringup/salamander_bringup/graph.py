@@ -27,15 +27,28 @@ SETUPS: dict[str, tuple[tuple[str, str], ...]] = {
 }
 """(package, executable) per setup, in start order: the backend first, the policy last."""
 
-EVENT_DRIVEN: dict[str, dict[str, object]] = {
-    "policy_node": {"trigger": "pose"}, "tg_node": {"apply_on_arrival": True}}
-"""Parameter overrides that drive the control chain by events instead of its timers: the pose
-at the period boundary starts the policy's period, a new phase velocity leaves as targets at
-once (docs/INTERFACES.md, "Timing of the control chain")."""
+CHAINS: dict[str, dict[str, dict[str, object]]] = {
+    "events": {},
+    "timers": {"policy_node": {"trigger": "timer", "executor": "single_threaded"},
+               "tg_node": {"apply_on_arrival": False, "executor": "single_threaded"}},
+}
+"""Parameter overrides of the control chain, by name. `events` is the setups' parameter files
+as they are: the pose at the period boundary starts the policy's period, a new phase velocity
+leaves as targets at once, both nodes on rclpy's EventsExecutor (pose to joint targets in about
+3 ms). `timers` runs the policy on its 0.1 s timer and applies a new velocity at the next TG
+tick (about 31 ms): the chain to pick when the pose stream is slower or more irregular than
+the 0.1 s period (each period then waits for the watchdog), or where rclpy's EventsExecutor,
+experimental in Jazzy, is not wanted (docs/INTERFACES.md, "Timing of the control chain")."""
+DEFAULT_CHAIN = "events"
 
-LOW_LATENCY: dict[str, dict[str, object]] = {
-    node: {**params, "executor": "events"} for node, params in EVENT_DRIVEN.items()}
-"""EVENT_DRIVEN on rclpy's EventsExecutor: the chain's lowest measured latency, opt-in."""
+
+def chain(name: str) -> dict[str, dict[str, object]]:
+    """The overrides of chain `name`; ValueError for an unknown chain."""
+    try:
+        return CHAINS[name]
+    except KeyError:
+        raise ValueError(f"unknown chain {name!r}: one of {', '.join(CHAINS)}") from None
+
 
 LIFECYCLE = frozenset({"dynamixel_node"})
 """Executables that are lifecycle nodes (launch_ros starts them as LifecycleNode)."""

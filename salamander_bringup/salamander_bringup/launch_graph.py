@@ -4,7 +4,8 @@ Both launch files are this function with their setup's name, so they start what
 scripts/run_graph.py starts: the same executables, parameter file, clock remap and DDS
 settings. Imports launch and launch_ros, which exist on an apt ROS 2 install only.
 
-Launch arguments: namespace, params_file, domain_id (default: the environment's ROS_DOMAIN_ID,
+Launch arguments: namespace, params_file, chain (events, the default, or timers:
+salamander_bringup.graph.CHAINS), domain_id (default: the environment's ROS_DOMAIN_ID,
 else 0), discovery (LOCALHOST, the default, SUBNET or SYSTEM_DEFAULT) and for the sim setup real_time_factor
 (default: the parameter file's). They are read in an OpaqueFunction, so a bad value stops the
 launch with the reason before any node starts.
@@ -27,6 +28,8 @@ def _arguments(setup: str) -> list[DeclareLaunchArgument]:
                               description="namespace of every node and topic of the graph"),
         DeclareLaunchArgument("params_file", default_value=str(graph.params_file(setup)),
                               description="parameter file of every node"),
+        DeclareLaunchArgument("chain", default_value=graph.DEFAULT_CHAIN, choices=list(graph.CHAINS),
+                              description="what drives the control chain: events (low latency) or timers"),
         DeclareLaunchArgument("domain_id",
                               default_value=EnvironmentVariable("ROS_DOMAIN_ID", default_value="0"),
                               description=f"ROS_DOMAIN_ID of the nodes, 0..{graph.MAX_DOMAIN_ID}"),
@@ -44,16 +47,19 @@ def _arguments(setup: str) -> list[DeclareLaunchArgument]:
 
 def _overrides(context: LaunchContext, setup: str) -> dict[str, dict[str, object]]:
     """Executable -> parameters given as launch arguments (a float stays a double parameter)."""
+    overrides = {node: dict(params)
+                 for node, params in graph.chain(LaunchConfiguration("chain").perform(context)).items()}
     if setup != "sim":
-        return {}
+        return overrides
     text = LaunchConfiguration("real_time_factor").perform(context).strip()
     if not text:
-        return {}
+        return overrides
     try:
         value = float(text)
     except ValueError:
         raise ValueError(f"real_time_factor:={text!r} is not a number, allowed {REAL_TIME_FACTOR}") from None
-    return {"sim_node": {"real_time_factor": REAL_TIME_FACTOR.check("real_time_factor", value)}}
+    rtf = REAL_TIME_FACTOR.check("real_time_factor", value)
+    return {**overrides, "sim_node": {"real_time_factor": rtf}}
 
 
 def _graph(context: LaunchContext, setup: str) -> list:

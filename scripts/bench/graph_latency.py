@@ -63,22 +63,24 @@ def stamp_key(stamp) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
+_SINGLE_THREADED = {"policy_node": {"executor": "single_threaded"},
+                    "tg_node": {"executor": "single_threaded"}}
 MODES = {
-    "timers": {"policy_node": {"trigger": "timer"}, "tg_node": {"apply_on_arrival": False}},
-    "events": graph.EVENT_DRIVEN,
-    "events_executor": graph.LOW_LATENCY,
-    "events_onnx": {"policy_node": {**graph.EVENT_DRIVEN["policy_node"], "backend": "onnx"},
-                    "tg_node": graph.EVENT_DRIVEN["tg_node"]},
+    "timers": graph.chain("timers"),
+    "events": _SINGLE_THREADED,
+    "events_executor": graph.chain("events"),
+    "events_onnx": {"policy_node": {"executor": "single_threaded", "backend": "onnx"},
+                    "tg_node": {"executor": "single_threaded"}},
     "events_realtime": {node: {**params, "realtime_priority": 50}
-                        for node, params in graph.EVENT_DRIVEN.items()},
+                        for node, params in _SINGLE_THREADED.items()},
 }
-"""Timer-driven (the graph's configuration: a 0.1 s policy timer, new velocities wait for the
-next TG tick), event-driven (the boundary pose starts the period, a new velocity leaves as
-targets at once), and event-driven with rclpy's EventsExecutor in the two chain nodes: all
-run in one benchmark call, one after the other; event-driven with the policy on ONNX Runtime
-(`backend: onnx`, about half the torch policy's 0.3 ms per tick); last, event-driven with the
-two chain nodes at SCHED_FIFO priority 50 (`realtime_priority`), as a robot computer would run
-its control loop."""
+"""Timer-driven (`--chain timers`: a 0.1 s policy timer, new velocities wait for the next TG
+tick), event-driven (the boundary pose starts the period, a new velocity leaves as targets at
+once) on rclpy's SingleThreadedExecutor, and event-driven with its EventsExecutor in the two
+chain nodes (the setups' default): all run in one benchmark call, one after the other;
+event-driven with the policy on ONNX Runtime (`backend: onnx`, about half the torch policy's
+0.3 ms per tick); last, event-driven with the two chain nodes at SCHED_FIFO priority 50
+(`realtime_priority`), as a robot computer would run its control loop."""
 
 
 def record(duration: float, policy: str | None, mode: dict[str, dict]) -> dict[str, list]:

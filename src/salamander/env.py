@@ -16,9 +16,10 @@ from salamander import symmetry
 from salamander.constants import CTRL_DT, EPISODE_STEPS, RESET_HEIGHT, SETTLE_TIME
 from salamander.controllers import CONTROLLERS, controller_class
 from salamander.pose import body_pose_from_girdles
+from salamander.randomization import RandomizationConfig, Randomizer
 from salamander.reward import TERMS, RewardConfig, reward_terms, total_reward, weights_length_problem
 from salamander.robot import Robot, RobotConfig
-from salamander.sampler import EpisodeSampler
+from salamander.sampler import COMMAND_MODES, EpisodeSampler
 from salamander.sim import BatchSim
 from salamander.state import StateError, checked, restore_arrays
 
@@ -48,6 +49,11 @@ class EnvConfig:
     reset_height: float = RESET_HEIGHT
     settle_time: float = SETTLE_TIME
     reward: RewardConfig = field(default_factory=RewardConfig)
+    # Episode commands: "paper" (the 22) or "continuous" (any heading for the translational
+    # categories, salamander.sampler); evaluation stays on the 22.
+    commands: str = "paper"
+    # Domain randomisation per episode (salamander.randomization); null: the robot YAML's physics.
+    randomization: RandomizationConfig | None = None
 
     def validate(self):
         if self.num_envs < 1:
@@ -68,6 +74,8 @@ class EnvConfig:
             yield "smoothness_weight", f"must be >= 0, got {self.smoothness_weight}"
         if self.settle_time < 0 or self.reset_height <= 0:
             yield "settle_time", "settle_time must be >= 0 and reset_height > 0"
+        if self.commands not in COMMAND_MODES:
+            yield "commands", f"must be one of {', '.join(COMMAND_MODES)}, got {self.commands!r}"
 
     @property
     def physics_thread_count(self) -> int:
@@ -85,14 +93,17 @@ class SalamanderEnv(VecEnv):
         self.num_envs = cfg.num_envs
         self.max_episode_length = cfg.episode_steps
         self.robot = Robot(robot_cfg)
-        self.sim = BatchSim(self.robot, cfg.num_envs, self.robot.n_substeps(CTRL_DT),
-                            cfg.physics_thread_count)
+        n_substeps = self.robot.n_substeps(CTRL_DT)
+        self.sim = BatchSim(self.robot, cfg.num_envs, n_substeps, cfg.physics_thread_count)
         self.settle_steps = round(cfg.settle_time / self.robot.model.opt.timestep)
         controller = controller_class(cfg.action_space)
         self.controller = controller(cfg.num_envs)
         self.num_actions = self.controller.action_dim
         self.rng = np.random.default_rng(seed)
-        self.sampler = EpisodeSampler(cfg.num_envs, self.rng)
+        self.sampler = EpisodeSampler(cfg.num_envs, self.rng, cfg.commands)
+        self.randomizer = (None if cfg.randomization is None else
+                           Randomizer(cfg.randomization, self.robot, self.sim.own_models(), self.rng,
+                                      n_substeps))
         self.gait = np.zeros(cfg.num_envs, dtype=np.int64)
         self.reward = self._training_reward(cfg)
         self.extra_weights = {"smoothness": cfg.smoothness_weight}  # a controller's extra terms
@@ -118,14 +129,28 @@ class SalamanderEnv(VecEnv):
         return replace(cfg.reward, weights=weights)
 
     def reset_envs(self, ids: np.ndarray) -> None:
-        """New episodes for robots `ids`: sampled phases and command, settled rest posture."""
+        """New episodes for robots `ids`: sampled phases and command, their physics where it is
+        randomised, settled rest posture.
+        """
         phase, gait, command = self.sampler.sample(ids)
+        if self.randomizer is not None:
+            self.randomizer.draw(ids)
         self.gait[ids] = gait
         self.controller.reset(ids, phase, np.zeros((len(ids), 3)), command)
         start = self.controller.start_targets()[ids]
         self.sim.reset(ids, start, self.cfg.reset_height, self.settle_steps)
-        pose = body_pose_from_girdles(self.sim.front[ids], self.sim.hind[ids])
-        self.controller.reset(ids, phase, pose, command)
+        self.controller.reset(ids, phase, self._measured_pose(ids), command)
+
+    def _measured_pose(self, ids: np.ndarray | None = None) -> np.ndarray:
+        """Body pose (k, 3) from the girdle positions of robots `ids` (all where None), as the
+        controller measures them: with the episode's pose noise where it is randomised. The
+        reward reads the same pose stack, as on the robot, whose only pose is the measured one.
+        """
+        front, hind = (self.sim.front, self.sim.hind) if ids is None else (self.sim.front[ids],
+                                                                           self.sim.hind[ids])
+        if self.randomizer is not None:
+            front, hind = self.randomizer.measured(front, hind, ids)
+        return body_pose_from_girdles(front, hind)
 
     def _weighted(self, terms: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Each term of a step's reward times the weight it trains with: they sum to the reward,
@@ -143,8 +168,8 @@ class SalamanderEnv(VecEnv):
 
     def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
         targets = self.controller.act(actions.detach().cpu().numpy())
-        self.sim.step(targets)
-        self.controller.record(body_pose_from_girdles(self.sim.front, self.sim.hind))
+        self.sim.step(targets, None if self.randomizer is None else self.randomizer.latency)
+        self.controller.record(self._measured_pose())
         terms = reward_terms(self.controller.command, self.controller.poses.change(),
                              self.controller.coverage(), self.reward)
         reward = total_reward(terms, self.reward.weights)
@@ -175,13 +200,17 @@ class SalamanderEnv(VecEnv):
 
     def state_dict(self) -> dict:
         """The whole state the next `step` reads, as numpy arrays and plain data: physics,
-        controller, episode sampler and its random generator, gaits, episode clocks and sums.
+        controller, episode sampler and its random generator, gaits, episode clocks and sums,
+        and where randomised every robot's drawn physics, latency and noise.
         An env restored from it (`load_state_dict`) steps bit for bit as this one would.
         """
-        return {"sim": self.sim.state(), "controller": self.controller.state_dict(),
-                "sampler": self.sampler.state_dict(), "rng": self.rng.bit_generator.state,
-                "gait": self.gait.copy(), "episode_length": self.episode_length_buf.numpy().copy(),
-                "episode_sums": {k: v.copy() for k, v in self._episode_sums.items()}}
+        state = {"sim": self.sim.state(), "controller": self.controller.state_dict(),
+                 "sampler": self.sampler.state_dict(), "rng": self.rng.bit_generator.state,
+                 "gait": self.gait.copy(), "episode_length": self.episode_length_buf.numpy().copy(),
+                 "episode_sums": {k: v.copy() for k, v in self._episode_sums.items()}}
+        if self.randomizer is not None:
+            state["randomization"] = self.randomizer.state_dict()
+        return state
 
     def load_state_dict(self, state: dict) -> None:
         """Restore `state_dict()`'s output into an env of the same settings. A state of another
@@ -202,6 +231,8 @@ class SalamanderEnv(VecEnv):
         sums = {k: checked(v, state["episode_sums"].get(k), f"env.episode_sums.{k}")
                 for k, v in self._episode_sums.items()}
         length = checked(self.episode_length_buf.numpy(), state["episode_length"], "env.episode_length")
+        if self.randomizer is not None:  # the models first: the girdles are read in them
+            self.randomizer.load_state_dict(state["randomization"], "env.randomization")
         self.sim.set_state(state["sim"])
         self.controller.load_state_dict(state["controller"])
         self.sampler.load_state_dict(state["sampler"])

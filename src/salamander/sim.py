@@ -2,8 +2,10 @@
 
 This is the physics half of the training env and of the sim node: set joint targets, advance
 one control period of `n_substeps` physics steps, read the girdle positions the mocap would see.
+The robots share one MjModel unless `own_models()` gives each its copy (domain randomisation).
 """
 
+import copy
 from concurrent.futures import ThreadPoolExecutor
 
 import mujoco
@@ -21,6 +23,7 @@ class BatchSim:
     def __init__(self, robot: Robot, num: int, n_substeps: int, threads: int = 1):
         self.robot = robot
         self.model = robot.model
+        self.models = [self.model] * num  # robot i steps in models[i]
         self.num = num
         self.n_substeps = n_substeps
         self.data = [mujoco.MjData(self.model) for _ in range(num)]
@@ -31,6 +34,12 @@ class BatchSim:
         self.front = np.zeros((num, 3))
         self.hind = np.zeros((num, 3))
         self._ctrl = np.zeros((num, self.model.nu))
+        self._hold: np.ndarray | None = None
+
+    def own_models(self) -> list[mujoco.MjModel]:
+        """Give every robot its own copy of the model, whose parameters may then differ."""
+        self.models = [copy.copy(self.model) for _ in range(self.num)]
+        return self.models
 
     def _run(self, fn, chunks) -> None:
         if self._pool is None:
@@ -40,28 +49,35 @@ class BatchSim:
             list(self._pool.map(fn, chunks))
 
     def _step_chunk(self, ids) -> None:
-        m, n = self.model, self.n_substeps
+        n, hold = self.n_substeps, self._hold
         for i in ids:
-            d = self.data[i]
+            m, d = self.models[i], self.data[i]
+            held = 0 if hold is None else int(hold[i])
+            if held:  # the previous targets, still in d.ctrl, act during the latency
+                mujoco.mj_step(m, d, nstep=held)
             d.ctrl[:] = self._ctrl[i]
-            mujoco.mj_step(m, d, nstep=n)
+            mujoco.mj_step(m, d, nstep=n - held)
             self._read_girdles(i)
 
-    def step(self, ctrl: np.ndarray) -> None:
-        """Hold joint targets `ctrl` (num, 15) for one control period on every robot."""
+    def step(self, ctrl: np.ndarray, hold_steps: np.ndarray | None = None) -> None:
+        """Hold joint targets `ctrl` (num, 15) for one control period on every robot; where
+        `hold_steps` (num,) is given, robot i keeps its previous targets for its first
+        hold_steps[i] physics steps (a control latency).
+        """
         self._ctrl[:] = ctrl
+        self._hold = hold_steps
         self._run(self._step_chunk, self._chunks)
 
     def step_raw(self, ctrl: np.ndarray) -> None:
         """The same physics work with nothing else (no girdle read-out, no controller): the raw
         ceiling that `bench` compares the env to, replaying the env's own joint targets.
         """
-        m, n = self.model, self.n_substeps
+        n = self.n_substeps
 
         def chunk(ids):
             for i in ids:
                 self.data[i].ctrl[:] = ctrl[i]
-                mujoco.mj_step(m, self.data[i], nstep=n)
+                mujoco.mj_step(self.models[i], self.data[i], nstep=n)
 
         self._run(chunk, self._chunks)
 
@@ -91,7 +107,7 @@ class BatchSim:
     def _read_girdles(self, i: int) -> None:
         """Robot `i`'s girdle positions from its current qpos (what the mocap would see)."""
         d = self.data[i]
-        mujoco.mj_kinematics(self.model, d)
+        mujoco.mj_kinematics(self.models[i], d)
         self.front[i] = d.xpos[self.robot.front_girdle]
         self.hind[i] = d.xpos[self.robot.hind_girdle]
 
@@ -99,7 +115,7 @@ class BatchSim:
               yaw: np.ndarray | None = None) -> None:
         """Place robots `ids` at the origin with joint angles `joint_pos` and let them settle."""
         ids = np.asarray(ids)
-        robot, m = self.robot, self.model
+        robot = self.robot
         yaw = np.zeros(len(ids)) if yaw is None else yaw
         job = {int(i): k for k, i in enumerate(ids)}
 
@@ -108,7 +124,7 @@ class BatchSim:
                 if i not in job:
                     continue
                 k = job[i]
-                d = self.data[i]
+                m, d = self.models[i], self.data[i]
                 mujoco.mj_resetData(m, d)
                 d.qpos[0:3] = (0.0, 0.0, height)
                 d.qpos[3:7] = (np.cos(yaw[k] / 2), 0.0, 0.0, np.sin(yaw[k] / 2))

@@ -8,7 +8,13 @@ import pytest
 import torch
 
 from salamander.env import EnvConfig, SalamanderEnv
+from salamander.randomization import RandomizationConfig
 from salamander.state import StateError
+
+RANDOMIZED = EnvConfig(num_envs=3, threads=1, episode_steps=4, commands="continuous",
+                       randomization=RandomizationConfig(
+                           friction_scale=(0.6, 1.4), mass_scale=(0.9, 1.1), kp_scale=(0.8, 1.2),
+                           damping_scale=(0.7, 1.3), latency_steps=(0, 4), pose_noise_m=(1e-4, 1e-3)))
 
 
 def _env(space: str, seed: int, num: int = 3) -> SalamanderEnv:
@@ -42,6 +48,28 @@ def test_a_restored_env_steps_exactly_as_the_original(space):
         assert torch.equal(o1, o2) and torch.equal(r1, r2) and torch.equal(d1, d2)
         assert l1 == l2  # episode sums reported at each reset
     np.testing.assert_array_equal(restored.gait, original.gait)
+
+
+def test_a_restored_randomized_env_steps_exactly_as_the_original():
+    original = SalamanderEnv(RANDOMIZED, seed=1)
+    _run(original, _actions(original, 6, seed=0))  # mid-episode, after one reset: new draws
+    restored = SalamanderEnv(RANDOMIZED, seed=2)  # other physics, latencies and noise
+    restored.load_state_dict(original.state_dict())
+    for a, b in zip(restored.sim.models, original.sim.models, strict=True):  # the physics came along
+        np.testing.assert_array_equal(a.body_mass, b.body_mass)
+        np.testing.assert_array_equal(a.actuator_gainprm, b.actuator_gainprm)
+        np.testing.assert_array_equal(a.geom_friction, b.geom_friction)
+        np.testing.assert_array_equal(a.dof_damping, b.dof_damping)
+    later = _actions(original, 9, seed=1)  # two more resets: commands and physics drawn again
+    for (o1, r1, d1, l1), (o2, r2, d2, l2) in zip(_run(original, later), _run(restored, later),
+                                                  strict=True):
+        assert torch.equal(o1, o2) and torch.equal(r1, r2) and torch.equal(d1, d2) and l1 == l2
+    for key, value in original.state_dict()["randomization"].items():
+        np.testing.assert_array_equal(restored.state_dict()["randomization"][key], value)
+    broken = original.state_dict()
+    del broken["randomization"]
+    with pytest.raises(StateError, match="'randomization' missing"):
+        restored.load_state_dict(broken)
 
 
 def test_a_state_is_a_copy_that_later_steps_do_not_change():

@@ -54,6 +54,24 @@ def test_a_namespace_ros_would_refuse_is_refused_with_the_rule(name):
         bringup.namespace(name)
 
 
+def test_both_setups_default_to_the_low_latency_chain_and_timers_override_it():
+    """The parameter files set the event-driven chain on the EventsExecutor; `timers` puts back
+    each chain parameter a bare node declares by default, and nothing else."""
+    import yaml
+
+    for setup in bringup.SETUPS:
+        params = yaml.safe_load(bringup.params_file(setup).read_text())
+        policy, tg = params["/**/policy_node"]["ros__parameters"], params["/**/tg_node"]["ros__parameters"]
+        assert (policy["trigger"], policy["executor"]) == ("pose", "events"), setup
+        assert (tg["apply_on_arrival"], tg["executor"]) == (True, "events"), setup
+    assert bringup.chain(bringup.DEFAULT_CHAIN) == {}
+    assert bringup.chain("timers") == {
+        "policy_node": {"trigger": "timer", "executor": "single_threaded"},
+        "tg_node": {"apply_on_arrival": False, "executor": "single_threaded"}}
+    with pytest.raises(ValueError, match="unknown chain 'polling': one of events, timers"):
+        bringup.chain("polling")
+
+
 def test_the_domain_comes_from_the_value_then_the_environment_then_zero():
     assert bringup.domain_id(7, {"ROS_DOMAIN_ID": "3"}) == 7
     assert bringup.domain_id("12") == 12

@@ -72,19 +72,13 @@ def in_start_frame(poses: np.ndarray) -> np.ndarray:
     return np.stack([c * dx + s * dy, -s * dx + c * dy, dyaw], axis=1)
 
 
-CHAINS = {
-    "timers": None,  # config/sim.yaml as it is
-    "events": bringup.LOW_LATENCY,
-}
-"""The control chain driven by its timers (the default) and by events on rclpy's EventsExecutor,
-the low-latency configuration (docs/INTERFACES.md, "Timing of the control chain"): both must walk
-the training env's path."""
-
-
-@pytest.mark.parametrize("chain", list(CHAINS))
+@pytest.mark.parametrize("chain", list(bringup.CHAINS))
 def test_graph_trajectory_matches_the_training_env(graph, ros_context, chain):
+    """Both chains (salamander_bringup.graph.CHAINS: events, the setups' default, and timers)
+    must walk the training env's path.
+    """
     policy_dir = require_policy()
-    start_sim_graph(graph, rtf=1.0, overrides=CHAINS[chain])
+    start_sim_graph(graph, rtf=1.0, overrides=bringup.chain(chain) or None)
     client = GraphClient(ros_context)
     try:
         client.wait_ready()

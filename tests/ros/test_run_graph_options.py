@@ -31,6 +31,7 @@ CASES = [  # (options after --setup, the error line after "run_graph.py: error: 
     (["sim", "--policy", "{file}"], "--policy {file}: no such directory (an exported policy: policy.json, "
      "policy.pt)"),
     (["sim", "--record", "{file}", "--real-time-factor", "nan"], f"argument --real-time-factor: nan, {RTF}"),
+    (["hardware", "--chain", "polling"], "argument --chain: invalid choice: 'polling' (choose from "),
 ]
 
 

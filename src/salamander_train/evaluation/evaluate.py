@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from salamander.constants import BODY_PARTS, LEGS
+from salamander.randomization import RandomizationConfig
 from salamander.robot import load_robot_config
 from salamander_train.evaluation import metrics
 from salamander_train.evaluation.protocol import PROTOCOL
@@ -80,15 +81,19 @@ def gait_quality(command: Command, rollouts: Rollouts, robots: slice) -> dict:
 
 
 def evaluate(checkpoint: str, commands: list[Command], episodes: int, duration: float,
-             seed: int, progress: bool = False, robot_config: str | None = None) -> dict:
+             seed: int, progress: bool = False, robot_config: str | None = None,
+             randomization: RandomizationConfig | None = None) -> dict:
     """Roll out `checkpoint` and return the `eval --json` document.
 
     `robot_config` is a robot YAML like config/robot.yaml (the default): a policy trained with
-    `train --robot-config FILE` is judged in the physics it was trained in.
+    `train --robot-config FILE` is judged in the physics it was trained in. `randomization`:
+    every rollout in physics drawn within these ranges around it (from the env's generator,
+    seeded by `seed`).
     """
     policy = load_any(checkpoint)
     robot_cfg = load_robot_config(robot_config)
-    rollouts = rollout(policy, commands, episodes, duration, seed, progress, robot_cfg=robot_cfg)
+    rollouts = rollout(policy, commands, episodes, duration, seed, progress, robot_cfg=robot_cfg,
+                       randomization=randomization)
     window = PROTOCOL.reward_window_s(rollouts.duration)
     results = [(c, summarize(c, rollouts, robots, window)) for c, robots in rollouts.groups()]
     return {
@@ -98,6 +103,7 @@ def evaluate(checkpoint: str, commands: list[Command], episodes: int, duration: 
         "duration_s": rollouts.duration,
         "seed": seed,
         "robot": dataclasses.asdict(robot_cfg),
+        "randomization": None if randomization is None else dataclasses.asdict(randomization),
         "cumulative_reward_window_s": window,
         "gaits": [entry for _, entry in results],
         "success": success_block(results),

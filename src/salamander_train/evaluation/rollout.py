@@ -23,6 +23,7 @@ from salamander.env import EnvConfig, SalamanderEnv
 from salamander.gaits import CUSTOM_GAIT, command_vector, gait
 from salamander.policy_io import Policy
 from salamander.pose import body_pose_from_girdles
+from salamander.randomization import RandomizationConfig
 from salamander.reward import TERMS
 from salamander.robot import RobotConfig
 
@@ -150,10 +151,13 @@ def _set_commands(env: SalamanderEnv, commands: Sequence[Command]) -> None:
 
 def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int, seed: int,
               switches: dict[int, list[Command]], progress: bool = False,
-              observe: Observer | None = None, robot_cfg: RobotConfig | None = None) -> Rollouts:
+              observe: Observer | None = None, robot_cfg: RobotConfig | None = None,
+              randomization: RandomizationConfig | None = None) -> Rollouts:
     n = len(commands)
-    cfg = EnvConfig(num_envs=n, threads=THREADS, episode_steps=steps + 1, action_space=policy.action_space)
-    # The reset draws phases, then commands that _set_commands replaces before the first step.
+    cfg = EnvConfig(num_envs=n, threads=THREADS, episode_steps=steps + 1, action_space=policy.action_space,
+                    randomization=randomization)
+    # The reset draws phases, then commands that _set_commands replaces before the first step, then
+    # the randomised physics where there is any.
     env = SalamanderEnv(cfg, robot_cfg, seed=seed)
     phased = env.controller.has_phases
     pose = np.empty((n, steps + 1, 3))
@@ -196,9 +200,11 @@ def _simulate(policy: Policy, commands: list[Command], episodes: int, steps: int
 
 def rollout(policy: Policy, commands: Sequence[CommandLike], episodes: int, duration: float,
             seed: int = 0, progress: bool = False, observe: Observer | None = None,
-            robot_cfg: RobotConfig | None = None) -> Rollouts:
+            robot_cfg: RobotConfig | None = None, randomization: RandomizationConfig | None = None
+            ) -> Rollouts:
     """`episodes` rollouts of `duration` s for every command, all robots in one batch, in the
-    physics of `robot_cfg` (default: config/robot.yaml, what training used).
+    physics of `robot_cfg` (default: config/robot.yaml, what training used), each robot's drawn
+    within the `randomization` ranges where they are given.
     """
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
@@ -206,7 +212,7 @@ def rollout(policy: Policy, commands: Sequence[CommandLike], episodes: int, dura
         raise ValueError("no commands to roll out")
     robots = [as_command(c) for c in commands for _ in range(episodes)]
     return _simulate(policy, robots, episodes, steps_for(duration), seed, {}, progress, observe,
-                     robot_cfg)
+                     robot_cfg, randomization)
 
 
 def rollout_sequence(policy: Policy, sequence: Sequence[CommandLike], segment: float,

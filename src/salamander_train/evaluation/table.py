@@ -1,5 +1,9 @@
 """The `eval` document as text: the per-gait Markdown table and the success-bar summary."""
 
+import math
+
+from salamander.gaits import CUSTOM_GAIT, command_vector, is_stop
+
 
 def _number(value: float | None, digits: int) -> str:
     """A rounded JSON number; null is a value that was not finite (rollouts that diverged)."""
@@ -23,21 +27,37 @@ def _extreme(per_leg: dict | None, pick) -> str:
     return f"{finite[leg]['mean']:.2f} {leg}"
 
 
+def _verdicts(doc: dict) -> list[str]:
+    """Each row's verdict: the success block judges every command but STOP, in the rows' order
+    (custom commands all have gait number 0, so the order and not the number pairs them).
+    """
+    judged = iter(doc["success"]["gaits"])
+    return ["-" if is_stop(command_vector(g["heading_rad"], g["turn"]))
+            else ("pass" if next(judged)["passed"] else "FAIL") for g in doc["gaits"]]
+
+
+def _name(g: dict) -> str:
+    """A repertoire gait's name; a custom command's heading in degrees and turn."""
+    if g["gait"] != CUSTOM_GAIT:
+        return g["name"]
+    heading = "none" if g["heading_rad"] is None else f"{math.degrees(g['heading_rad']):.1f}°"
+    return f"custom {heading} {g['turn']:+d}"
+
+
 def markdown(doc: dict) -> str:
     """The JSON's per-gait metrics and verdicts as a Markdown table."""
-    verdict = {g["gait"]: ("pass" if g["passed"] else "FAIL") for g in doc["success"]["gaits"]}
     window = doc["cumulative_reward_window_s"]
     head = ["gait", "name", "category", "dev. angle [deg]", "at start instant [deg]", "body dir. error [deg]",
             "dev. dist. [m]", f"cum. reward ({window:g} s)", "speed [m/s]", "yaw rate [rad/s]",
             "progress [m]", "min leg cov.", "max rev. [1/s]", "bar"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for g in doc["gaits"]:
-        cells = [str(g["gait"]), g["name"], g["category"], _cell(g["deviation_angle_deg"], 2),
+    for g, verdict in zip(doc["gaits"], _verdicts(doc), strict=True):
+        cells = [str(g["gait"]), _name(g), g["category"], _cell(g["deviation_angle_deg"], 2),
                  _cell(g["deviation_angle_instant_deg"], 2), _cell(g["body_direction_error_deg"], 2),
                  _cell(g["deviation_distance_m"], 3), _cell(g["cumulative_reward"], 2),
                  _cell(g["speed_mps"], 4), _cell(g["yaw_rate_rps"], 4), _cell(g["progress_m"], 3),
                  _extreme(g["leg_coverage"], min), _extreme(g["leg_reversals_per_s"], max),
-                 verdict.get(g["gait"], "-")]
+                 verdict]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows)
 

@@ -76,11 +76,13 @@ def infer_preset(train: TrainConfig) -> tuple[str, dict]:
     """(preset name, overrides) whose network and PPO settings the run used; ('custom', {}) if none.
 
     config.yaml stores the resolved settings, not the preset's name; network and PPO cannot be
-    changed from the CLI, so they identify the preset, and what differs elsewhere is listed. A
-    setting added to the code after the run trained is compared at its default, which is what
-    the run trained with.
+    changed from the CLI, so they identify the preset, and what differs elsewhere is listed; of
+    presets that share them (cpu and robust), the one with the fewest differences. A setting
+    added to the code after the run trained is compared at its default, which is what the run
+    trained with.
     """
     run = _plain(train)
+    found = []
     for path in sorted(PRESET_DIR.glob("*.yaml")):
         preset = _plain(load_preset(str(path)))
         if all(preset[k] == run[k] for k in PRESET_PARTS):
@@ -88,8 +90,11 @@ def infer_preset(train: TrainConfig) -> tuple[str, dict]:
                          for k, v in run[part].items()
                          if preset[part][k] != v and k not in ("action_space", "coverage_reward")
                          and is_setting(f"train.{part}.{k}")}
-            return path.stem, overrides
-    return "custom", {}
+            found.append((len(overrides), path.stem, overrides))
+    if not found:
+        return "custom", {}
+    _, name, overrides = min(found, key=lambda f: f[0])
+    return name, overrides
 
 
 def curve_columns(scalars: dict[str, Series], last_iteration: int, steps_per_iteration: int

@@ -137,14 +137,15 @@ def _learn(runner: OnPolicyRunner, resume_point: ResumePoint, progress: _Progres
 
 
 def _start_runner(cfg: TrainConfig, env: SalamanderEnv, run_dir: Path, device: str,
-                  ckpt: dict | None, checkpoint: Path | None, world: World
-                  ) -> tuple[OnPolicyRunner, ResumePoint, int, str]:
+                  ckpt: dict | None, checkpoint: Path | None, world: World,
+                  runner_class: type[DataParallelRunner]
+                  ) -> tuple[DataParallelRunner, ResumePoint, int, str]:
     """The runner, restored from the checkpoint or freshly initialised, the resume point that
     captures it, its first iteration, and how it started: "new", "exact" (the checkpoint's env
     and generator state restored: the run goes on bit for bit) or "fresh episodes" (a checkpoint
     without that state, or data-parallel).
     """
-    runner = DataParallelRunner(env, runner_config(cfg), log_dir=str(run_dir), device=device)
+    runner = runner_class(env, runner_config(cfg), log_dir=str(run_dir), device=device)
     resume_point = ResumePoint(runner, env, with_env=not world.distributed)
     if ckpt is None:
         _zero_output_bias(runner)
@@ -169,7 +170,8 @@ def _start_runner(cfg: TrainConfig, env: SalamanderEnv, run_dir: Path, device: s
 def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
           iterations: int | None = None, preset: str | None = None,
           robot_cfg: RobotConfig | None = None,
-          started: Callable[[OnPolicyRunner, int], None] | None = None) -> Path:
+          started: Callable[[OnPolicyRunner, int], None] | None = None,
+          runner_class: type[DataParallelRunner] = DataParallelRunner) -> Path:
     """Train (or continue) a run in `run_dir`; returns the final checkpoint path.
 
     `preset` (the name or file it was loaded from) and the code's commit go into the run's
@@ -179,7 +181,8 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
     with the same arguments: each steps its share of the envs with seed + rank, and only rank 0
     writes into `run_dir` (runner/distributed.py). `started` is called with the runner and its
     first iteration once the runner is built or restored, before it learns (a population member
-    records the settings its algorithm trains with).
+    records the settings its algorithm trains with). `runner_class` is the training loop:
+    rsl-rl's, or a subclass of it with another loop (a research probe's).
     """
     world = world_from_env()
     run = RunDir(run_dir)
@@ -210,7 +213,7 @@ def train(cfg: TrainConfig, run_dir: Path, seed: int, resume: bool, device: str,
         log_path = run.log_path if world.main else os.devnull
         with open(log_path, "a") as log_file, contextlib.redirect_stdout(log_file):
             runner, resume_point, start, how = _start_runner(cfg, env, run_dir, device, ckpt,
-                                                             checkpoint, world)
+                                                             checkpoint, world, runner_class)
             if started is not None:
                 started(runner, start)
             total = iterations if iterations is not None else cfg.runner.max_iterations
