@@ -313,12 +313,11 @@ def _time(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
     if not 0 <= args.skip < args.iterations:
         parser.error(f"--skip must lie in 0..{args.iterations - 1}, got {args.skip}")
-    batch = None
+    cfg = load_preset(args.preset)
+    batch = cfg.env.num_envs * cfg.runner.num_steps_per_env
     rates = {}
     for setting in (learner.Setting("rsl-rl loop", learner.AUGMENTED),
                     learner.Setting("overlapped", learner.AUGMENTED, runner_class=OverlappedRunner)):
-        cfg = load_preset(args.preset)
-        batch = cfg.env.num_envs * cfg.runner.num_steps_per_env
         updates = learner.time_updates(args.preset, setting, args.iterations)[args.skip:]
         collect = statistics.median(u["collection_s"] for u in updates)
         learn = statistics.median(u["learning_s"] for u in updates)

@@ -108,7 +108,7 @@ def parsed_options() -> tuple[argparse.Namespace, dict[str, str]]:
 def main() -> int:
     args, dds = parsed_options()
     os.environ.update(dds)  # for the node processes and anything else this script starts
-    overrides = {node: dict(params) for node, params in graph.chain(args.chain).items()}
+    overrides = graph.chain(args.chain)
     if args.real_time_factor is not None:  # a float: `-p x:=3` would make it an integer parameter
         overrides.setdefault("sim_node", {})["real_time_factor"] = float(args.real_time_factor)
     if args.policy is not None:

@@ -43,9 +43,9 @@ DEFAULT_CHAIN = "events"
 
 
 def chain(name: str) -> dict[str, dict[str, object]]:
-    """The overrides of chain `name`; ValueError for an unknown chain."""
+    """A copy of chain `name`'s overrides, for the caller to add to; ValueError for an unknown chain."""
     try:
-        return CHAINS[name]
+        return {node: dict(params) for node, params in CHAINS[name].items()}
     except KeyError:
         raise ValueError(f"unknown chain {name!r}: one of {', '.join(CHAINS)}") from None
 

@@ -47,8 +47,7 @@ def _arguments(setup: str) -> list[DeclareLaunchArgument]:
 
 def _overrides(context: LaunchContext, setup: str) -> dict[str, dict[str, object]]:
     """Executable -> parameters given as launch arguments (a float stays a double parameter)."""
-    overrides = {node: dict(params)
-                 for node, params in graph.chain(LaunchConfiguration("chain").perform(context)).items()}
+    overrides = graph.chain(LaunchConfiguration("chain").perform(context))
     if setup != "sim":
         return overrides
     text = LaunchConfiguration("real_time_factor").perform(context).strip()
